@@ -1,0 +1,14 @@
+"""The `peppertrace` console command."""
+import argparse
+import sys
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="peppertrace", description=__doc__)
+    parser.add_subparsers(dest="command", required=True)
+    args = parser.parse_args(argv)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

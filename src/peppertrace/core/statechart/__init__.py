@@ -1,0 +1,1 @@
+"""Statechart engine: YAML statecharts run by the transitions HierarchicalMachine."""

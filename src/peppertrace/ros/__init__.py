@@ -1,0 +1,1 @@
+"""Thin ROS 1 shells (nodes) around the pure core."""
