@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(peppertrace)
 
-find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs trajectory_msgs)
+# A pure-Python package: message and rospy dependencies are run-time only (package.xml).
+find_package(catkin REQUIRED)
 
 # The Python package lives in src/peppertrace (setup.py), so catkin puts it on the
 # workspace's PYTHONPATH exactly as `pip install -e .` does outside a workspace.

@@ -112,4 +112,23 @@ class InformationDisplay(Component):
         """`level` is INFO, WARN or ERROR; `component` e.g. 'Data Logger'."""
 
     def state_changed(self, snapshot):
-        """`snapshot` is a dict: {"states": [...], "allowed": {trigger: None or reason}}."""
+        """`snapshot` is a dict: {"states": [...], "allowed": {COMMAND: None or reason}}."""
+
+    def demos(self, listing):
+        """The demo library changed or was asked for (LIST_DEMOS): a list of dicts."""
+
+
+class DemoLibrary(ABC):
+    """The recordings under data_dir: list, delete, rename (names checked, nothing outside)."""
+
+    @abstractmethod
+    def list(self):
+        """A list of dicts: name, date, duration_s, kinds, bags."""
+
+    @abstractmethod
+    def delete(self, name):
+        """Delete a demo's files; returns the paths removed."""
+
+    @abstractmethod
+    def rename(self, old, new):
+        """Rename a demo; raise InterfaceError or ValueError for a bad or taken name."""
