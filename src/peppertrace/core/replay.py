@@ -1,0 +1,122 @@
+"""Pure parts of replaying a recording to the arms: lead-in motion and command sanitising.
+
+The player (peppertrace.ros.player) streams one single-point command per arm per recorded
+message, as the skeletal model does live, so a replay can be stopped at any sample and the
+arm then holds the last commanded pose. Before the first recorded pose it streams a
+minimum-jerk lead-in from where the arms are, slow enough that no joint exceeds a fraction of
+its maximum speed: the robot never jumps.
+
+`min_jerk` / `min_jerk_duration` match `peppertrace.core.trajectory.minimum_jerk` /
+`min_jerk_duration` (written on another branch); once merged these can delegate there.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from peppertrace.core.pepper import JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY, RIGHT_ARM_JOINTS
+
+ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
+
+# Peak speed of a minimum-jerk motion is 15/8 of the mean speed.
+_MIN_JERK_PEAK = 1.875
+
+
+@dataclass
+class Recording:
+    """A resolved recording: what `Player.resolve` returns and `Player.start` takes."""
+    paths: list
+    topics: list
+    commands_arms: bool
+    duration: float
+    name: str = ""
+    arm_topics: dict = field(default_factory=dict)   # arm -> recorded command topic
+    from_joint_states: bool = False                  # arms driven from recorded /joint_states
+
+    @property
+    def path(self):
+        return str(self.paths[0]) if len(self.paths) == 1 else self.name
+
+
+def min_jerk(q0, q1, T, t):
+    """Position at time t of the minimum-jerk motion from q0 (t=0) to q1 (t=T), at rest at both."""
+    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
+    s = min(max(t / T, 0.0), 1.0) if T > 0 else 1.0
+    return q0 + (q1 - q0) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+
+
+def min_jerk_duration(q0, q1, speed_fraction, joints=None, min_duration=0.5):
+    """Shortest duration that keeps every joint under speed_fraction of its maximum speed."""
+    if not 0 < speed_fraction <= 1:
+        raise ValueError(f"speed_fraction {speed_fraction} must be in (0, 1]")
+    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
+    vmax = np.array([MAX_VELOCITY[j] for j in joints]) if joints else np.full(q0.shape, 1.0)
+    need = _MIN_JERK_PEAK * np.abs(q1 - q0) / (vmax * speed_fraction)
+    return float(max(min_duration, need.max(initial=0.0)))
+
+
+def lead_in(q_now, q_first, duration, rate_hz):
+    """Samples (times, positions) of the lead-in, one per 1/rate_hz, the last exactly q_first.
+
+    Times start at one period, so the first command is already a (tiny) step from q_now.
+    """
+    n = max(1, math.ceil(duration * rate_hz - 1e-9))
+    times = np.arange(1, n + 1) * (duration / n)
+    positions = np.array([min_jerk(q_now, q_first, duration, t) for t in times])
+    return times, positions
+
+
+def lead_in_for_arms(q_now, q_first, speed_fraction, rate_hz, min_duration=0.5):
+    """Lead-in per arm, all arms sharing the slowest arm's duration so they arrive together.
+
+    `q_now` and `q_first` map arm -> 5-vector; returns (times, {arm: (n, 5) positions}).
+    """
+    duration = max(min_jerk_duration(q_now[a], q_first[a], speed_fraction, ARMS[a], min_duration)
+                   for a in q_first)
+    samples = {}
+    times = None
+    for arm in q_first:
+        times, samples[arm] = lead_in(q_now[arm], q_first[arm], duration, rate_hz)
+    return times, samples
+
+
+def arm_vectors(names, positions):
+    """A JointState's (names, positions) -> {arm: 5-vector} for each arm it fully contains."""
+    index = {n: i for i, n in enumerate(names)}
+    out = {}
+    for arm, joints in ARMS.items():
+        if all(j in index and index[j] < len(positions) for j in joints):
+            q = np.array([positions[index[j]] for j in joints], float)
+            if np.all(np.isfinite(q)):
+                out[arm] = q
+    return out
+
+
+def joint_states_to_arm_trajectories(samples):
+    """A /joint_states recording [(t, names, positions)] -> {arm: (times, (n, 5) positions)}.
+
+    Messages that lack an arm's joints or hold NaN are skipped for that arm.
+    """
+    per_arm = {arm: ([], []) for arm in ARMS}
+    for t, names, positions in samples:
+        for arm, q in arm_vectors(names, positions).items():
+            per_arm[arm][0].append(t)
+            per_arm[arm][1].append(q)
+    return {arm: (np.array(ts), np.array(qs)) for arm, (ts, qs) in per_arm.items() if ts}
+
+
+def sanitise(joints, positions, previous=None, dt=None, speed_fraction=1.0):
+    """Clamp to joint limits and limit the speed from `previous`; None when not finite.
+
+    No NaN and no out-of-limit angle may reach a robot topic, whatever a bag holds.
+    """
+    q = np.asarray(positions, float)
+    if q.shape != (len(joints),) or not np.all(np.isfinite(q)):
+        return None
+    lo = np.array([JOINT_LIMITS[j][0] for j in joints])
+    hi = np.array([JOINT_LIMITS[j][1] for j in joints])
+    q = np.clip(q, lo, hi)
+    if previous is not None and dt is not None and dt > 0:
+        step = np.array([MAX_VELOCITY[j] for j in joints]) * speed_fraction * dt
+        q = np.clip(q, previous - step, previous + step)
+    return q
