@@ -31,7 +31,7 @@ KINDS = MappingProxyType({
 ARM_COMMAND_ROLES = ("left_arm_command", "right_arm_command")
 
 # ROS graph resource names: segments start with a letter, then letters, digits, '_'.
-_TOPIC = re.compile(r"^/?[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
+_TOPIC = re.compile(r"^/[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
 
 
 def topic_roles(topics=None):
@@ -46,15 +46,18 @@ def topic_roles(topics=None):
 
 
 def check_topic(name):
-    """Return the global form of a topic name, or raise InterfaceError naming the rule."""
+    """Return a global topic name, or raise InterfaceError naming the rule.
+
+    A name without a leading '/' is refused rather than made global, so a mistyped kind
+    ("estimated_angle") is reported instead of silently recording an empty topic.
+    """
     if not isinstance(name, str) or not _TOPIC.match(name.strip()):
         shown = repr(name) if len(repr(name)) <= 60 else repr(name)[:57] + "..."
         raise InterfaceError(
-            f"{shown} is neither a kind of data nor a valid topic name: use one of "
-            f"{', '.join(KINDS)}, or a topic like /demonstration_recorder/unit_test "
+            f"{shown} is neither a kind of data nor a topic name: use one of "
+            f"{', '.join(KINDS)}, or a global topic like /demonstration_recorder/unit_test "
             "(segments of letters, digits and '_', each starting with a letter)")
-    name = name.strip()
-    return name if name.startswith("/") else "/" + name
+    return name.strip()
 
 
 def resolve_selection(selection, topics=None):
