@@ -1,0 +1,338 @@
+"""Replay (spec 5.3: START_REPLAY / STOP_REPLAY): republishes recorded topics at their timing.
+
+Read with the rosbag API and published with rospy in a thread (not `rosbag play`), because
+arm commands must be checked, preceded by a lead-in from the arms' current pose, and
+stoppable between any two samples. A recording of /joint_states only is turned into one
+command stream per arm. /joint_states itself is never republished: the robot owns it.
+"""
+import heapq
+import threading
+import time
+from pathlib import Path
+
+import rosbag
+import rospy
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from peppertrace.core import demo_library as lib
+from peppertrace.core.interfaces import InterfaceError, Player
+from peppertrace.core.record_topics import topic_roles
+from peppertrace.core.replay import ARMS, Recording, arm_vectors, lead_in_for_arms, sanitise
+from peppertrace.ros.bag_info import bag_summary
+
+COMPONENT = "Player"
+
+
+def _quiet(level, component, text):
+    pass
+
+
+class BagPlayer(Player):
+    """`data_dir`, `topics` (role -> name, as the data logger) and the replay's safety settings.
+
+    `speed_fraction`: lead-in speed as a fraction of each joint's maximum;
+    `replay_speed_fraction`: speed limit on replayed arm commands; `rate_hz`: lead-in rate.
+    """
+
+    def __init__(self, data_dir, topics=None, display=None, speed_fraction=0.2,
+                 replay_speed_fraction=1.0, rate_hz=50.0, min_lead_in_s=1.0,
+                 pose_max_age_s=1.0, connect_wait_s=1.0):
+        self.data_dir = Path(data_dir).expanduser()
+        self.roles = topic_roles(topics)
+        self.arm_topics = {"left": self.roles["left_arm_command"],
+                           "right": self.roles["right_arm_command"]}
+        self.joint_states_topic = self.roles["joint_states"]
+        self.display = display or _quiet
+        self.speed_fraction = speed_fraction
+        self.replay_speed_fraction = replay_speed_fraction
+        self.rate_hz = rate_hz
+        self.min_lead_in_s = min_lead_in_s
+        self.pose_max_age_s = pose_max_age_s
+        self.connect_wait_s = connect_wait_s
+        self.post = None
+        self._pose = {}             # arm -> (monotonic time, 5-vector) from /joint_states
+        self._pose_lock = threading.Lock()
+        self._thread = None
+        self._stop = threading.Event()
+        self._arm_pubs = {}
+        self._sub = None
+
+    # --- Component -------------------------------------------------------------------
+    def setup(self, post):
+        super().setup(post)
+        self._sub = rospy.Subscriber(self.joint_states_topic, JointState, self._on_joint_states,
+                                     queue_size=1)
+
+    def shutdown(self):
+        self.stop()
+        if self._sub is not None:
+            self._sub.unregister()
+            self._sub = None
+
+    def _on_joint_states(self, msg):
+        now = time.monotonic()
+        with self._pose_lock:
+            for arm, q in arm_vectors(msg.name, msg.position).items():
+                self._pose[arm] = (now, q)
+
+    def current_pose(self):
+        """{arm: 5-vector} of arms heard on /joint_states within pose_max_age_s."""
+        now = time.monotonic()
+        with self._pose_lock:
+            return {a: q for a, (t, q) in self._pose.items() if now - t <= self.pose_max_age_s}
+
+    # --- Player ----------------------------------------------------------------------
+    def resolve(self, what):
+        """A bag path, a demo name (its newest recording), `<demo>/demo_<N>`, or a demo folder.
+
+        Relative paths are taken inside data_dir; absolute paths may be anywhere (read only).
+        """
+        if not isinstance(what, str) or not what.strip():
+            raise InterfaceError("nothing to replay: use START_REPLAY,<bag path, demo name or "
+                                 "demo/demo_N>")
+        what = what.strip()
+        if what.endswith(".bag") or what.endswith(".bag.active"):
+            path = Path(what).expanduser()
+            path = path if path.is_absolute() else lib.inside(self.data_dir, path)
+            if what.endswith(".active") or (not path.exists() and _active(path).exists()):
+                raise InterfaceError(f"{path} was not closed by its recorder: restart the "
+                                     "recorder (it reindexes such bags) or run `rosbag reindex`")
+            if not path.is_file():
+                raise InterfaceError(f"there is no bag {path}: check the path, or send "
+                                     "LIST_DEMOS to see the recordings")
+            return self._recording([path], str(path))
+        if what.startswith("/") or what.startswith("~"):
+            directory = Path(what).expanduser()
+            if not directory.is_dir():
+                raise InterfaceError(f"there is no bag or demo folder {directory}: check the "
+                                     "path, or send LIST_DEMOS to see the recordings")
+            recs = [r for r in lib.recordings_in(directory) if not r.active]
+            if not recs:
+                raise InterfaceError(f"{directory} holds no complete recording "
+                                     "(demo_<N>_<what>.bag): record one first")
+            return self._recording(recs[-1].paths, str(directory / f"demo_{recs[-1].index}"))
+        name, index = lib.parse_ref(what)
+        rec = lib.latest_recording(self.data_dir, name, index)
+        if rec is None:
+            raise InterfaceError(f"there is no recording {what!r} in {self.data_dir}: send "
+                                 "LIST_DEMOS to see the recordings")
+        return self._recording(rec.paths, rec.ref)
+
+    def _recording(self, paths, name):
+        topics, starts, ends = set(), [], []
+        for p in paths:
+            try:
+                info = bag_summary(p)
+            except Exception as e:  # noqa: BLE001 -- any rosbag failure means unreadable
+                raise InterfaceError(f"cannot read {p} ({e}): it is not a complete bag; "
+                                     "try `rosbag reindex` on it or choose another") from None
+            topics.update(info["topics"])
+            if info["start"] is not None:
+                starts.append(info["start"])
+                ends.append(info["end"])
+        if not starts:
+            raise InterfaceError(f"{name} holds no messages: choose another recording")
+        arm_topics = {a: t for a, t in self.arm_topics.items() if t in topics}
+        from_joint_states = not arm_topics and self.joint_states_topic in topics
+        return Recording(paths=[str(p) for p in paths], topics=sorted(topics),
+                         commands_arms=bool(arm_topics) or from_joint_states,
+                         duration=max(ends) - min(starts), name=name, arm_topics=arm_topics,
+                         from_joint_states=from_joint_states)
+
+    def start(self, recording, arms=True):
+        """Replay `recording`; `arms=False` leaves the arm commands out (no robot connected)."""
+        if self._thread is not None and self._thread.is_alive():
+            raise InterfaceError("already replaying: send STOP_REPLAY first")
+        drive_arms = bool(arms and recording.commands_arms)
+        q_now = {}
+        if drive_arms:
+            q_now = self.current_pose()
+            arms_needed = (set(recording.arm_topics) if recording.arm_topics else set(ARMS))
+            missing = arms_needed - set(q_now)
+            if missing:
+                raise InterfaceError(
+                    f"the {' and '.join(sorted(missing))} arm's pose is unknown (no "
+                    f"{self.joint_states_topic} in the last {self.pose_max_age_s:g} s): connect "
+                    "the robot before replaying arm motion")
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, args=(recording, drive_arms, q_now),
+                                        name="bag-player", daemon=True)
+        self._thread.start()
+
+    def stop(self):
+        """Stop between two samples; the arms hold the last commanded pose."""
+        self._stop.set()
+        thread = self._thread
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(2.0)
+        self._thread = None
+
+    def is_playing(self):
+        return self._thread is not None and self._thread.is_alive()
+
+    # --- the replay thread -----------------------------------------------------------
+    def _run(self, recording, drive_arms, q_now):
+        bags = []
+        try:
+            bags = [rosbag.Bag(p) for p in recording.paths]
+            finished = self._play(recording, bags, drive_arms, q_now)
+        except Exception as e:  # noqa: BLE001 -- the user must hear why, the node goes on
+            self.display("ERROR", COMPONENT, f"replay of {recording.name} stopped: {e}: check "
+                         "the bag with `rosbag info`")
+            finished = True
+        finally:
+            for bag in bags:
+                bag.close()
+        if finished and self.post is not None:
+            self.post("replay_finished")
+
+    def _play(self, recording, bags, drive_arms, q_now):
+        arm_of_topic = {t: a for a, t in recording.arm_topics.items()} if drive_arms else {}
+        skip = {self.joint_states_topic} | (set(self.arm_topics.values()) - set(arm_of_topic))
+        pubs = {}
+        for bag in bags:
+            for topic in bag.get_type_and_topic_info().topics:
+                if topic in pubs or topic in skip or topic in arm_of_topic:
+                    continue
+                _, msg, _, header = next(bag.read_messages(topics=[topic],
+                                                           return_connection_header=True))
+                latch = header.get("latching", header.get(b"latching")) in ("1", b"1")
+                pubs[topic] = rospy.Publisher(topic, type(msg), queue_size=100, latch=latch)
+        if drive_arms:
+            arms = list(recording.arm_topics) or list(ARMS)
+            for arm in arms:
+                if arm not in self._arm_pubs:
+                    self._arm_pubs[arm] = rospy.Publisher(self.arm_topics[arm], JointTrajectory,
+                                                          queue_size=10)
+            pubs.update({f"arm:{a}": self._arm_pubs[a] for a in arms})
+        self._wait_for_subscribers(pubs)
+        if self._stop.is_set():
+            return False
+
+        last = {}
+        if drive_arms:
+            first = self._first_pose(recording, bags)
+            if not first:
+                raise RuntimeError("no valid arm pose in the recording")
+            times, samples = lead_in_for_arms({a: q_now[a] for a in first}, first,
+                                              self.speed_fraction, self.rate_hz,
+                                              self.min_lead_in_s)
+            self.display("INFO", COMPONENT, f"moving the arms to the recording's first pose "
+                         f"in {times[-1]:.1f} s")
+            period = times[0]
+            t0 = time.monotonic()
+            for k, t in enumerate(times):
+                if self._stop.wait(max(0.0, t0 + t - period - time.monotonic())):
+                    return False
+                for arm, qs in samples.items():
+                    self._send(arm, qs[k], period)
+                    last[arm] = (None, qs[k])
+
+        start = min(bag.get_start_time() for bag in bags if bag.get_message_count())
+        streams = [bag.read_messages() for bag in bags]
+        wall0 = time.monotonic()
+        for topic, msg, stamp in heapq.merge(*streams, key=lambda m: m.timestamp):
+            t = stamp.to_sec() - start
+            if self._stop.wait(max(0.0, wall0 + t - time.monotonic())):
+                return False
+            if topic in arm_of_topic:
+                self._replay_command(arm_of_topic[topic], msg, t, last)
+            elif drive_arms and not recording.arm_topics and topic == self.joint_states_topic:
+                for arm, q in arm_vectors(msg.name, msg.position).items():
+                    if arm in self._arm_pubs:
+                        self._command_from_state(arm, q, t, last)
+            elif topic in pubs:
+                pubs[topic].publish(msg)
+        return True
+
+    def _wait_for_subscribers(self, pubs):
+        """Give subscribers that exist now the time to connect (as `rosbag play` waits)."""
+        deadline = time.monotonic() + self.connect_wait_s
+        try:
+            _, subscribers, _ = _system_state()
+        except Exception:  # noqa: BLE001 -- no answer: fall back to a plain short wait
+            self._stop.wait(0.2)
+            return
+        subscribers = dict(subscribers)
+        for pub in pubs.values():
+            want = len(subscribers.get(pub.resolved_name, []))
+            while pub.get_num_connections() < want and time.monotonic() < deadline:
+                if self._stop.wait(0.01):
+                    return
+
+    def _first_pose(self, recording, bags):
+        """{arm: first valid 5-vector} of the recording's arm commands or /joint_states."""
+        first = {}
+        wanted = {t: a for a, t in recording.arm_topics.items()}
+        topics = list(wanted) or [self.joint_states_topic]
+        for bag in bags:
+            for topic, msg, _ in bag.read_messages(topics=topics):
+                if wanted:
+                    arm = wanted[topic]
+                    if arm not in first:
+                        q = _trajectory_first(msg, ARMS[arm])
+                        if q is not None:
+                            first[arm] = sanitise(ARMS[arm], q)
+                else:
+                    for arm, q in arm_vectors(msg.name, msg.position).items():
+                        first.setdefault(arm, sanitise(ARMS[arm], q))
+                if len(first) == (len(wanted) or len(ARMS)):
+                    break
+        return {a: q for a, q in first.items() if q is not None}
+
+    def _replay_command(self, arm, msg, t, last):
+        joints = ARMS[arm]
+        index = {n: i for i, n in enumerate(msg.joint_names)}
+        if not all(j in index for j in joints):
+            return
+        points = []
+        prev_t, prev_q = last.get(arm, (None, None))
+        for p in msg.points:
+            if len(p.positions) < len(msg.joint_names):
+                return
+            q = sanitise(joints, [p.positions[index[j]] for j in joints], prev_q,
+                         None if prev_t is None else max(t - prev_t, 1e-3),
+                         self.replay_speed_fraction)
+            if q is None:
+                return  # a NaN never reaches the robot; the previous pose holds
+            points.append(JointTrajectoryPoint(positions=list(q),
+                                               time_from_start=p.time_from_start))
+            prev_q = q
+        if points:
+            traj = JointTrajectory(joint_names=list(joints), points=points)
+            self._arm_pubs[arm].publish(traj)
+            last[arm] = (t, prev_q)
+
+    def _command_from_state(self, arm, q, t, last):
+        prev_t, prev_q = last.get(arm, (None, None))
+        dt = None if prev_t is None else max(t - prev_t, 1e-3)
+        q = sanitise(ARMS[arm], q, prev_q, dt, self.replay_speed_fraction)
+        if q is None:
+            return
+        self._send(arm, q, min(max(dt or 1.0 / self.rate_hz, 0.01), 0.5))
+        last[arm] = (t, q)
+
+    def _send(self, arm, q, reach_in_s):
+        point = JointTrajectoryPoint(positions=[float(x) for x in q],
+                                     time_from_start=rospy.Duration.from_sec(reach_in_s))
+        self._arm_pubs[arm].publish(JointTrajectory(joint_names=list(ARMS[arm]), points=[point]))
+
+
+def _trajectory_first(msg, joints):
+    index = {n: i for i, n in enumerate(msg.joint_names)}
+    if not msg.points or not all(j in index for j in joints):
+        return None
+    positions = msg.points[0].positions
+    if len(positions) < len(msg.joint_names):
+        return None
+    return [positions[index[j]] for j in joints]
+
+
+def _active(path):
+    return Path(str(path) + ".active")
+
+
+def _system_state():
+    from peppertrace.ros.data_logger import _master_call
+    return _master_call("getSystemState")
