@@ -39,7 +39,7 @@ def test_records_exactly_what_was_published_and_counts_up(rospy_node, tmp_path):
         pub.publish(String(f"message {i}"))
         time.sleep(0.02)
     written = logger.stop_recording()
-    assert written == paths
+    assert written == paths and logger.last_ref == "unit_test/demo_1"
     assert not any(p.name.endswith(".active") for p in data.iterdir())
     with rosbag.Bag(paths[0]) as bag:
         got = [m.message.data for m in bag.read_messages()]

@@ -108,6 +108,8 @@ class RosbagDataLogger(DataLogger):
         self.recovered = []                 # [(path, messages or None)] from the last setup
         self.recovery_done = threading.Event()
         self.last_counts = {}               # bag path -> messages, after the last stop
+        self.last_ref = None                # `<demo>/demo_<N>` of the last recording stopped
+        self._current_ref = None
 
     # --- Component -------------------------------------------------------------------
     def setup(self, post):
@@ -161,6 +163,7 @@ class RosbagDataLogger(DataLogger):
                 self._halt(recorders)
                 raise
             self._recorders = recorders
+            self._current_ref = f"{demo}/demo_{index}"
             self._monitor = threading.Thread(target=self._watch, args=(recorders,),
                                              name="record-monitor", daemon=True)
             self._monitor.start()
@@ -191,6 +194,8 @@ class RosbagDataLogger(DataLogger):
                     self.display("ERROR", COMPONENT, f"{r.topic} was not saved ({r.error_text()})"
                                  f": check free space in {self.data_dir}")
             self.last_counts = counts
+            if written:
+                self.last_ref = self._current_ref
             return written
 
     # --- processes -------------------------------------------------------------------
