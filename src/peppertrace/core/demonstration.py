@@ -129,7 +129,7 @@ class DemonstrationModel:
             self.error(LOGGER, str(exc))
             return
         if bags:
-            self.recordings.append(list(bags))
+            self.recordings.append(self.logger.last_recording() or bags[0])
             self.info(LOGGER, "Recording stopped; written: " + ", ".join(str(b) for b in bags))
 
     def robot_is_up(self, **_):
@@ -204,7 +204,7 @@ class DemonstrationModel:
             return False
         if probe:
             return True
-        return self.replay_allowed(what=self.recordings[-1][0])
+        return self.replay_allowed(what=self.recordings[-1])
 
     def replaying_arms(self, **_):
         return bool(self.replaying is not None and self.replaying.commands_arms)
@@ -283,6 +283,7 @@ class DemonstrationModel:
 
     def enable_skeletal_model(self, **_):
         try:
+            self.robot.start_demonstrating()
             self.skeletal.enable(True)
         except InterfaceError as exc:
             self._fail(SKELETAL, exc, "demonstration_failed")
@@ -292,6 +293,7 @@ class DemonstrationModel:
     def disable_skeletal_model(self, **_):
         try:
             self.skeletal.enable(False)
+            self.robot.stop_demonstrating()
         except InterfaceError as exc:
             self.error(SKELETAL, str(exc))
             return

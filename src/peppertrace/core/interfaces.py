@@ -49,6 +49,12 @@ class RobotHandler(Component):
         """Liveness check: True while the robot's processes answer."""
         return True
 
+    def start_demonstrating(self):
+        """Hook on entering Demonstrating (e.g. wake the arm controllers); may raise."""
+
+    def stop_demonstrating(self):
+        """Hook on leaving Demonstrating."""
+
 
 class DataLogger(Component):
     """Spec: Data Logger. Records topics into bag files (peppertrace.ros.data_logger)."""
@@ -71,6 +77,10 @@ class DataLogger(Component):
     def records_arm_commands(self):
         """True when the current selection includes the arm command topics."""
         return False
+
+    def last_recording(self):
+        """What Player.resolve accepts for the last recording stopped, or None."""
+        return None
 
 
 class Player(Component):

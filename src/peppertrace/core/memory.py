@@ -81,6 +81,9 @@ class MemoryLogger(interfaces.DataLogger):
             self.recordings.append(bags)
         return bags or []
 
+    def last_recording(self):
+        return self.recordings[-1][0] if self.recordings else None
+
 
 @dataclass
 class Recording:

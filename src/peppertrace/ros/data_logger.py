@@ -131,6 +131,9 @@ class RosbagDataLogger(DataLogger):
                 pass
 
     # --- DataLogger ------------------------------------------------------------------
+    def last_recording(self):
+        return self.last_ref
+
     def set_topics(self, selection):
         self.selection = resolve_selection(selection, self.roles)
         return list(self.selection)

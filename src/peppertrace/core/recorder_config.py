@@ -1,0 +1,81 @@
+"""Configuration of the demonstration_recorder node (spec table 4, and what we added).
+
+The nested sections (`data_logger`, `replay`, `inputs`) are checked with their own schemas,
+so a wrong key names its section: `config/demonstration_recorder.yaml: data_logger: ...`.
+"""
+import os
+
+from .config import REQUIRED, ConfigError, check_config, load_config, one_of, positive, ros_name
+from .record_topics import DEFAULT_TOPICS, KINDS
+
+
+def _kinds_or_topics(value):
+    bad = [v for v in value if not isinstance(v, str) or (v not in KINDS and not v.startswith("/"))]
+    if bad:
+        return (f"{bad} are neither kinds ({', '.join(KINDS)}) nor topic names starting with '/': "
+                "correct them")
+    return None
+
+
+def _roles(value):
+    bad = [k for k in value if k not in DEFAULT_TOPICS]
+    return f"unknown topic roles {bad}: use {', '.join(DEFAULT_TOPICS)}" if bad else None
+
+
+DATA_LOGGER = {
+    "topics_list": (list, ["estimated_angles"], "what START_RECORD records until a RECORD[...] "
+                    "command says otherwise: kinds or topic names", _kinds_or_topics),
+    "data_dir": (str, "~/.ros/peppertrace/demos", "root folder of the recordings ('~' expands)"),
+    "demo_name": (str, "demo", "folder inside data_dir for recordings without a name"),
+    "topics": (dict, {}, "topic names per role, overriding the defaults "
+               f"({', '.join(f'{k}={v}' for k, v in DEFAULT_TOPICS.items())})", _roles),
+}
+
+REPLAY = {
+    "lead_in_speed_fraction": (float, 0.2, "speed of the minimum-jerk move to a replay's first "
+                               "pose, as a fraction of each joint's maximum", positive),
+    "speed_fraction": (float, 1.0, "speed limit on replayed arm commands (fraction of max)",
+                       positive),
+}
+
+INPUTS = {
+    "keyboard": ((dict, type(None)), {}, "terminal keyboard: {bindings: {key: COMMAND}}; null "
+                 "turns it off"),
+    "pedal": ((dict, type(None)), None, "USB foot pedal: {device: <name or /dev/input/eventN>, "
+              "bindings: {KEY_A: TOGGLE_RECORD, ...}}; null turns it off"),
+}
+
+SCHEMA = {
+    "gui_system_logs_topic": (str, "/gui/system_logs", "messages for the user", ros_name),
+    "gui_commands_topic": (str, "/gui/commands", "commands from the GUI and stubs", ros_name),
+    "skeletal_model_feed_topic": (str, "/mediapipe/image_feed", "skeleton overlay images", ros_name),
+    "state_topic": (str, "/peppertrace/state", "latched JSON: active states and what is allowed",
+                    ros_name),
+    "demos_topic": (str, "/peppertrace/demos", "latched JSON list of the recorded demos", ros_name),
+    "color_image_topic": (str, "/camera/color/image_raw", "watched for the frames-arrive guard",
+                          ros_name),
+    "skeletal_model_enable_service": (str, "/skeletal_model/enable",
+                                      "std_srvs/SetBool of the skeletal model", ros_name),
+    "skeletal_model_events_topic": (str, "/peppertrace/skeletal_model/events",
+                                    "person_found / person_lost events", ros_name),
+    "frame_timeout_s": (float, 1.0, "no frame for this long means the camera is lost", positive),
+    "robot_config": (str, "robot.yaml", "robot handler configuration, relative to this file's "
+                     "folder"),
+    "robot": ((str, type(None)), None, "override robot.yaml's `robot` (pepper or sim)",
+              lambda v: None if v in (None, "pepper", "sim") else "must be pepper or sim"),
+    "data_logger": (dict, {}, "spec table 4's data_logger.* keys (below)"),
+    "replay": (dict, {}, "replay safety (below)"),
+    "inputs": (dict, {"keyboard": {}}, "input handlers (below)"),
+}
+
+
+def load(path):
+    """Load and check config/demonstration_recorder.yaml; nested sections checked too."""
+    cfg = load_config(path, SCHEMA)
+    for key, schema in (("data_logger", DATA_LOGGER), ("replay", REPLAY), ("inputs", INPUTS)):
+        cfg[key] = check_config(cfg[key], schema, source=f"{path}: {key}")
+    cfg["data_logger"]["data_dir"] = os.path.expanduser(cfg["data_logger"]["data_dir"])
+    return cfg
+
+
+__all__ = ["SCHEMA", "DATA_LOGGER", "REPLAY", "INPUTS", "load", "ConfigError", "REQUIRED"]

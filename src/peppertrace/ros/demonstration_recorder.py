@@ -1,0 +1,111 @@
+"""demonstration_recorder node: runs the demonstration statechart; every input is a trigger.
+
+ROS callbacks and input devices only parse and post; the node's main loop is the one thread
+that fires triggers, so the machine is never entered twice at once.
+"""
+import argparse
+import sys
+from pathlib import Path
+
+import rospy
+from std_msgs.msg import String
+
+from peppertrace.core import commands, recorder_config
+from peppertrace.core.config import ConfigError
+from peppertrace.core.demonstration import DemonstrationModel
+from peppertrace.core.interfaces import InterfaceError
+from peppertrace.core.statechart.loader import StatechartError
+from peppertrace.paths import config_dir
+
+RECORDER = "Demo Recorder"
+
+
+class DemonstrationRecorder:
+    """The node: builds the components from config, wires inputs to the chart, runs the loop."""
+
+    def __init__(self, cfg, config_path, robot=None):
+        from peppertrace.inputs import make_input_handlers
+        from peppertrace.ros.data_logger import RosbagDataLogger
+        from peppertrace.ros.demo_library import RosDemoLibrary
+        from peppertrace.ros.information_display import RosInformationDisplay
+        from peppertrace.ros.player import BagPlayer
+        from peppertrace.ros.robot import make_robot_handler
+        from peppertrace.ros.skeletal_switch import RosSkeletalModelSwitch
+
+        self.cfg = cfg
+        dl = cfg["data_logger"]
+        self.display = RosInformationDisplay(cfg["gui_system_logs_topic"], cfg["state_topic"],
+                                             cfg["demos_topic"])
+        show = self.display.show
+        self.logger = RosbagDataLogger(dl["data_dir"], dl["demo_name"], dl["topics_list"],
+                                       dl["topics"], display=show)
+        self.player = BagPlayer(dl["data_dir"], dl["topics"], display=show,
+                                speed_fraction=cfg["replay"]["lead_in_speed_fraction"],
+                                replay_speed_fraction=cfg["replay"]["speed_fraction"])
+        robot_cfg = Path(config_path).parent / cfg["robot_config"]
+        self.robot = robot or make_robot_handler(str(robot_cfg), robot=cfg["robot"])
+        self.skeletal = RosSkeletalModelSwitch(cfg["skeletal_model_enable_service"],
+                                               cfg["color_image_topic"],
+                                               cfg["skeletal_model_events_topic"],
+                                               frame_timeout_s=cfg["frame_timeout_s"])
+        self.library = RosDemoLibrary(dl["data_dir"])
+        self.chart = DemonstrationModel.start(self.robot, self.logger, self.player,
+                                              self.skeletal, self.display, library=self.library)
+        self.inputs = make_input_handlers(
+            {k: v for k, v in cfg["inputs"].items() if v is not None}, self.command, show)
+        self._sub = rospy.Subscriber(cfg["gui_commands_topic"], String,
+                                     lambda msg: self.command(msg.data), queue_size=100)
+
+    def command(self, text):
+        """Parse a command string (any thread) and post its trigger; errors go to the user."""
+        try:
+            cmd = commands.parse(text)
+        except commands.CommandError as exc:
+            self.display.show("ERROR", RECORDER, str(exc))
+            return
+        if cmd.name == "FILTER":
+            return   # the skeletal model takes FILTER itself and reports the result
+        self.chart.post(cmd.trigger, **cmd.args)
+
+    def spin(self):
+        for handler in self.inputs:
+            handler.start()
+        rate_s = 0.05
+        try:
+            while not rospy.is_shutdown():
+                self.chart.drain(timeout=rate_s)
+                # Guards read the world (frames arriving, replay state): publish when they change.
+                self.display.state_changed(self.chart.snapshot())
+        finally:
+            self.close()
+
+    def close(self):
+        for handler in self.inputs:
+            handler.stop()
+        self.chart.fire("shutdown")
+        for part in (self.logger, self.player, self.robot, self.skeletal):
+            try:
+                part.shutdown()
+            except InterfaceError as exc:
+                rospy.logwarn(f"[{RECORDER}] while shutting down: {exc}")
+
+
+def main(argv=None):
+    argv = rospy.myargv(sys.argv if argv is None else argv)[1:]
+    parser = argparse.ArgumentParser(prog="demonstration_recorder")
+    parser.add_argument("--config", default=str(config_dir() / "demonstration_recorder.yaml"))
+    args = parser.parse_args(argv)
+    rospy.init_node("demonstration_recorder")
+    config_path = rospy.get_param("~config", args.config)
+    try:
+        cfg = recorder_config.load(config_path)
+        node = DemonstrationRecorder(cfg, config_path)
+    except (ConfigError, StatechartError, InterfaceError, ValueError) as exc:
+        rospy.logfatal(f"[{RECORDER}] {exc}")
+        return 2
+    node.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
