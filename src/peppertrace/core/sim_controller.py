@@ -1,0 +1,207 @@
+"""A simulated Pepper's arm controllers: follows joint trajectories as pepper_dcm's do.
+
+No ROS here: the `pepper_sim` node feeds trajectories in and publishes what `step` returns.
+
+Semantics, as ROS's joint_trajectory_controller (which pepper_dcm runs):
+- a trajectory names any subset of one arm's joints; its points' positions are matched to
+  those names and reached at ``start + time_from_start`` (``start`` is the header stamp, or
+  now when the stamp is zero);
+- a new trajectory replaces, from now, what is left of the old one for the joints it names
+  (joints it does not name keep their own motion), starting from where the joint is now;
+  points already in the past are dropped;
+- an empty trajectory (no points) stops the joints it names (all of its arm when it names
+  none) where they are;
+- between points the position is interpolated linearly.
+On top of that the simulated robot is a safe one: positions outside Pepper's limits are clamped
+(and counted) and no joint moves faster than its maximum velocity (counted too), so a command
+that asks too much shows up in the report instead of on a real arm.
+"""
+import math
+
+import numpy as np
+
+from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
+                                     REST_POSTURE, RIGHT_ARM_JOINTS)
+
+ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
+_INDEX = {name: i for i, name in enumerate(ARM_JOINTS)}
+# Rounding in the float arithmetic of a plan that is exactly at the limit is not a violation.
+_SPEED_TOLERANCE = 1e-9
+
+
+class TrajectoryRejected(ValueError):
+    """A malformed trajectory; the message says what is wrong and what to send instead."""
+
+
+def _arm_of(name):
+    for arm, joints in ARMS.items():
+        if name in joints:
+            return arm
+    return None
+
+
+def validate_trajectory(joint_names, points, arm=None):
+    """Check a trajectory; return (names tuple, times (n,), positions (n, k)) as floats.
+
+    `points` is a sequence of ``(time_from_start_seconds, positions)``. `arm` ("left" or
+    "right"), when given, is the controller that received it: its joints only.
+    Raises TrajectoryRejected with one message naming the first problem found.
+    """
+    names = tuple(str(n) for n in joint_names)
+    if arm is not None and arm not in ARMS:
+        raise TrajectoryRejected(f"unknown arm '{arm}': use 'left' or 'right'")
+    for name in names:
+        if name not in _INDEX:
+            raise TrajectoryRejected(
+                f"unknown joint '{name}': an arm controller takes {', '.join(ARM_JOINTS)}")
+    if len(set(names)) != len(names):
+        dup = sorted({n for n in names if names.count(n) > 1})
+        raise TrajectoryRejected(f"joint {', '.join(dup)} named twice: name each joint once")
+    arms = {_arm_of(n) for n in names}
+    if len(arms) > 1:
+        raise TrajectoryRejected("joints of both arms in one trajectory: send each arm's joints "
+                                 "to its own controller (LeftArm_controller, RightArm_controller)")
+    if arm is not None and arms and arms != {arm}:
+        other = arms.pop()
+        raise TrajectoryRejected(
+            f"{other} arm joints sent to the {arm} arm controller: send them to the "
+            f"{'LeftArm' if other == 'left' else 'RightArm'}_controller")
+    points = list(points)
+    if points and not names:
+        raise TrajectoryRejected(f"trajectory has {len(points)} points but no joint names: "
+                                 "fill joint_names")
+    times = np.empty(len(points))
+    positions = np.empty((len(points), len(names)))
+    for i, point in enumerate(points, start=1):
+        t, values = point
+        values = list(values)
+        if len(values) != len(names):
+            raise TrajectoryRejected(f"point {i} has {len(values)} positions for {len(names)} "
+                                     f"joints: give one position per joint name")
+        try:
+            t = float(t)
+            values = [float(v) for v in values]
+        except (TypeError, ValueError) as exc:
+            raise TrajectoryRejected(f"point {i} holds a value that is not a number ({exc})") from None
+        if not math.isfinite(t):
+            raise TrajectoryRejected(f"point {i} has time_from_start {t}: use finite seconds")
+        if t < 0:
+            raise TrajectoryRejected(f"point {i} has negative time_from_start {t:g} s: times "
+                                     "count from the trajectory's start")
+        for name, value in zip(names, values):
+            if not math.isfinite(value):
+                raise TrajectoryRejected(f"point {i}: {name} is {value}: send finite angles "
+                                         "in radians")
+        if i > 1 and t <= times[i - 2]:
+            raise TrajectoryRejected(
+                f"time goes backwards at point {i} ({t:g} s after {times[i - 2]:g} s): "
+                "time_from_start must increase from point to point")
+        times[i - 1] = t
+        positions[i - 1] = values
+    return names, times, positions
+
+
+class SimController:
+    """The ten arm joints of a simulated Pepper.
+
+    ``accept`` takes trajectories (raising TrajectoryRejected for malformed ones, which
+    change nothing but the counters); ``step(now)`` moves the joints toward where the
+    trajectories want them at `now` and returns (positions, velocities), each a (10,) array
+    in ARM_JOINTS order. Times are seconds on any one clock (the node uses ROS time).
+    """
+
+    def __init__(self, start=REST_POSTURE, limits=JOINT_LIMITS, max_velocity=MAX_VELOCITY):
+        self.lower = np.array([limits[n][0] for n in ARM_JOINTS])
+        self.upper = np.array([limits[n][1] for n in ARM_JOINTS])
+        self.max_velocity = np.array([max_velocity[n] for n in ARM_JOINTS], dtype=float)
+        self.positions = np.clip(np.array([start[n] for n in ARM_JOINTS], dtype=float),
+                                 self.lower, self.upper)
+        self.velocities = np.zeros(len(ARM_JOINTS))
+        # Per joint: knot times and positions of its plan; None while holding still.
+        self._plans = [None] * len(ARM_JOINTS)
+        self._holds = self.positions.copy()
+        self._last = None
+        self.counters = {"received": 0, "accepted": 0, "refused": 0, "clamped": 0,
+                         "speed_limited": 0}
+        self.last_refusal = None
+
+    def report(self):
+        """What was asked and what the robot did about it (JSON-ready)."""
+        out = dict(self.counters)
+        out["last_refusal"] = self.last_refusal
+        return out
+
+    def accept(self, joint_names, points, now, start=None, arm=None):
+        """Take a trajectory received at `now`; `start` is its stamp (None or 0: now).
+
+        Returns the number of requested positions that had to be clamped to the limits.
+        """
+        self.counters["received"] += 1
+        try:
+            names, times, positions = validate_trajectory(joint_names, points, arm)
+        except TrajectoryRejected as exc:
+            self.counters["refused"] += 1
+            self.last_refusal = str(exc)
+            raise
+        self.counters["accepted"] += 1
+        now = float(now)
+        start = now if not start else float(start)
+        if not names and not len(times):
+            names = ARMS[arm] if arm else ()
+            positions = np.empty((0, len(names)))
+        idx = [_INDEX[n] for n in names]
+        clamped = np.clip(positions, self.lower[idx], self.upper[idx])
+        n_clamped = int(np.count_nonzero(clamped != positions))
+        self.counters["clamped"] += n_clamped
+        absolute = start + times
+        future = absolute > now
+        for col, j in enumerate(idx):
+            if not future.any():
+                # Stop here (empty trajectory), or go to the last point already due.
+                target = clamped[-1, col] if len(times) else self.positions[j]
+                self._plans[j] = None
+                self._holds[j] = target
+                continue
+            knot_t = np.concatenate(([now], absolute[future]))
+            knot_p = np.concatenate(([self.positions[j]], clamped[future, col]))
+            self._plans[j] = (knot_t, knot_p)
+        return n_clamped
+
+    def desired(self, now):
+        """Where the trajectories want each joint at `now` (within limits), as a (10,) array."""
+        out = self._holds.copy()
+        for j, plan in enumerate(self._plans):
+            if plan is None:
+                continue
+            knot_t, knot_p = plan
+            out[j] = np.interp(now, knot_t, knot_p)
+            if now >= knot_t[-1]:
+                # Finished: hold the last point from now on (and forget the plan).
+                self._holds[j] = knot_p[-1]
+                self._plans[j] = None
+        return out
+
+    def step(self, now):
+        """Advance to `now`; return (positions, velocities) copies, (10,) each, ARM_JOINTS order."""
+        now = float(now)
+        target = self.desired(now)
+        if self._last is None or now <= self._last:
+            # No time has passed (first step, or a clock that stood still): nothing may move.
+            self._last = now if self._last is None else self._last
+            self.velocities = np.zeros(len(ARM_JOINTS))
+            return self.positions.copy(), self.velocities.copy()
+        dt = now - self._last
+        self._last = now
+        wanted = target - self.positions
+        reach = self.max_velocity * dt
+        limited = np.abs(wanted) > reach * (1 + _SPEED_TOLERANCE) + _SPEED_TOLERANCE
+        if limited.any():
+            self.counters["speed_limited"] += 1
+        moved = np.clip(wanted, -reach, reach)
+        new = np.clip(self.positions + moved, self.lower, self.upper)
+        self.velocities = (new - self.positions) / dt
+        self.positions = new
+        return self.positions.copy(), self.velocities.copy()
+
+    def positions_dict(self):
+        return {name: float(v) for name, v in zip(ARM_JOINTS, self.positions)}

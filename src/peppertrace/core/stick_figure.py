@@ -1,0 +1,107 @@
+"""A stick figure of Pepper's arms, front and side view, drawn with OpenCV (BGR image).
+
+`draw_stick_figure` takes the points of the forward kinematics (torso frame: x forward,
+y left, z up, metres) so that it can be checked with points made by hand;
+`render_angles` runs the forward kinematics first.
+"""
+import math
+
+import cv2
+import numpy as np
+
+ARM_POINTS = ("Shoulder", "Elbow", "Wrist", "Hand")
+# BGR: the left arm blue, the right arm orange, so a mirrored figure is seen at once.
+COLOURS = {"L": (220, 120, 30), "R": (30, 140, 240)}
+BODY = (170, 170, 170)
+TEXT = (235, 235, 235)
+BACKGROUND = (40, 40, 40)
+# The drawn box in the torso frame (m): a fully raised arm reaches about 0.5 m above the torso.
+HALF_WIDTH = 0.55
+Z_TOP, Z_BOTTOM = 0.65, -0.45
+# Pepper's head and neck above the torso origin, and its hip, drawn for orientation only.
+NECK = (0.0, 0.0, 0.17)
+HEAD_CENTRE = (0.0, 0.0, 0.28)
+HEAD_RADIUS = 0.09
+HIP = (0.0, 0.0, -0.30)
+
+
+def _finite(p):
+    try:
+        a = np.asarray(p, dtype=float).reshape(3)
+    except (TypeError, ValueError):
+        return None
+    return a if np.isfinite(a).all() else None
+
+
+def _projector(view, origin_x, width, height):
+    scale = min(width / (2 * HALF_WIDTH), height / (Z_TOP - Z_BOTTOM))
+
+    def project(p):
+        # Front view: the robot faces the viewer, so its left (+y) is on the image's right.
+        # Side view: seen from the robot's right, so forward (+x) is on the image's right.
+        horizontal = p[1] if view == "front" else p[0]
+        u = origin_x + width / 2 + horizontal * scale
+        v = (Z_TOP - p[2]) * scale
+        return int(round(u)), int(round(v))
+
+    return project, scale
+
+
+def draw_stick_figure(positions, width=480, height=240, title=None):
+    """Draw the arms in `positions` ({"LShoulder": (x, y, z), ...}); return a (height, width, 3) uint8.
+
+    The left half is the front view (facing the robot), the right half the side view (from
+    the robot's right, forward to the right). Missing or non-finite points are left out.
+    """
+    width, height = int(width), int(height)
+    if width < 40 or height < 40:
+        raise ValueError(f"stick figure size {width}x{height} is too small: use at least 40x40")
+    img = np.full((height, width, 3), BACKGROUND, np.uint8)
+    half = width // 2
+    cv2.line(img, (half, 0), (half, height - 1), (90, 90, 90), 1)
+    points = {k: _finite(v) for k, v in dict(positions or {}).items()}
+    thick = max(2, height // 80)
+    for i, view in enumerate(("front", "side")):
+        project, scale = _projector(view, i * half, half, height)
+        cv2.line(img, project(NECK), project(HIP), BODY, thick, cv2.LINE_AA)
+        cv2.circle(img, project(HEAD_CENTRE), max(2, int(HEAD_RADIUS * scale)), BODY, thick,
+                   cv2.LINE_AA)
+        shoulders = [points.get(s + "Shoulder") for s in "LR"]
+        if all(s is not None for s in shoulders):
+            cv2.line(img, project(shoulders[0]), project(shoulders[1]), BODY, thick, cv2.LINE_AA)
+        # Draw the far arm first in the side view (seen from the right, the left arm is behind).
+        for side in ("L", "R"):
+            chain = [points.get(side + name) for name in ARM_POINTS]
+            for a, b in zip(chain, chain[1:]):
+                if a is not None and b is not None:
+                    cv2.line(img, project(a), project(b), COLOURS[side], thick + 1, cv2.LINE_AA)
+            for p in chain:
+                if p is not None:
+                    cv2.circle(img, project(p), thick + 1, COLOURS[side], -1, cv2.LINE_AA)
+        label = view if title is None or i else f"{title} - {view}"
+        cv2.putText(img, label, (i * half + 6, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.45, TEXT, 1,
+                    cv2.LINE_AA)
+    return img
+
+
+def draw_message(text, width=480, height=240):
+    """An image of the figure's size that says why there is no figure."""
+    img = np.full((int(height), int(width), 3), BACKGROUND, np.uint8)
+    cv2.putText(img, text, (6, int(height) // 2), cv2.FONT_HERSHEY_SIMPLEX, 0.45, TEXT, 1,
+                cv2.LINE_AA)
+    return img
+
+
+def forward_kinematics_function():
+    """Pepper's forward kinematics, or None while peppertrace.core.pepper has none."""
+    from peppertrace.core import pepper
+    return getattr(pepper, "forward_kinematics", None)
+
+
+def render_angles(angles, width=480, height=240):
+    """Stick figure for a dict of the ten arm angles (radians), via the forward kinematics."""
+    fk = forward_kinematics_function()
+    if fk is None:
+        return draw_message("no forward kinematics in peppertrace.core.pepper", width, height)
+    clean = {k: float(v) for k, v in angles.items() if math.isfinite(float(v))}
+    return draw_stick_figure(fk(clean), width, height)
