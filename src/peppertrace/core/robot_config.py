@@ -30,6 +30,7 @@ ROBOT_DEFAULTS = {
     "ready_topic": "/joint_states",   # connected once a message arrives here
     "ready_timeout_s": 30.0,      # connection_failed when nothing arrives in this time
     "stop_timeout_s": 10.0,       # after SIGINT, wait this long before terminating
+    "silence_timeout_s": 3.0,     # robot_lost when ready_topic falls silent this long (0: never)
     "sim": {
         "package": "peppertrace",
         "launch": "pepper_sim.launch",

@@ -1,0 +1,139 @@
+"""`pepper_sim` node: a simulated Pepper behind pepper_dcm's arm controller topics.
+
+Thin shell around peppertrace.core.sim_controller: trajectories in, /joint_states out at
+`rate_hz`, a latched JSON report of what was refused, clamped and speed-limited, and a stick
+figure image. Its parameters are the keys of config/pepper_sim.yaml (private namespace).
+"""
+import json
+import sys
+import threading
+
+import numpy as np
+import rospy
+from sensor_msgs.msg import Image, JointState
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
+
+from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
+from peppertrace.core.robot_config import pepper_sim_config
+from peppertrace.core.sim_controller import SimController, TrajectoryRejected
+from peppertrace.core import stick_figure
+
+
+def image_message(img, stamp, frame_id="torso"):
+    """A bgr8 sensor_msgs/Image from a (h, w, 3) uint8 array (no cv_bridge needed)."""
+    msg = Image()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.height, msg.width = img.shape[:2]
+    msg.encoding = "bgr8"
+    msg.is_bigendian = 0
+    msg.step = msg.width * 3
+    msg.data = np.ascontiguousarray(img, dtype=np.uint8).tobytes()
+    return msg
+
+
+class PepperSim:
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.lock = threading.Lock()
+        self.ctl = SimController()
+        self.names = list(ARM_JOINTS) + list(OTHER_JOINTS_AT_REST)
+        self.others = list(OTHER_JOINTS_AT_REST.values())
+        self.state_pub = rospy.Publisher(cfg["joint_states_topic"], JointState, queue_size=10)
+        self.report_pub = rospy.Publisher(cfg["report_topic"], String, queue_size=1, latch=True)
+        self.figure_pub = None
+        if cfg["stick_figure_rate_hz"] > 0:
+            self.figure_pub = rospy.Publisher(cfg["stick_figure_topic"], Image, queue_size=1)
+        self._reported = None
+        self._fk_warned = False
+        self.subs = [
+            rospy.Subscriber(cfg["left_command_topic"], JointTrajectory, self.on_command,
+                             callback_args="left", queue_size=20),
+            rospy.Subscriber(cfg["right_command_topic"], JointTrajectory, self.on_command,
+                             callback_args="right", queue_size=20),
+        ]
+
+    def on_command(self, msg, arm):
+        now = rospy.get_time()
+        points = [(p.time_from_start.to_sec(), p.positions) for p in msg.points]
+        stamp = msg.header.stamp.to_sec()
+        topic = self.cfg[f"{arm}_command_topic"]
+        with self.lock:
+            try:
+                clamped = self.ctl.accept(msg.joint_names, points, now, start=stamp, arm=arm)
+            except TrajectoryRejected as exc:
+                rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the arm keeps its "
+                              "current motion)", topic, exc)
+                return
+        if clamped:
+            rospy.logwarn("pepper_sim clamped %d requested position(s) on %s to Pepper's joint "
+                          "limits", clamped, topic)
+
+    def publish_report(self, force=False):
+        with self.lock:
+            report = self.ctl.report()
+        if force or report != self._reported:
+            self._reported = report
+            self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
+
+    def tick(self):
+        now = rospy.get_time()
+        with self.lock:
+            pos, vel = self.ctl.step(now)
+        msg = JointState()
+        msg.header.stamp = rospy.Time.from_sec(now) if now else rospy.Time.now()
+        msg.name = self.names
+        msg.position = list(pos) + self.others
+        msg.velocity = list(vel) + [0.0] * len(self.others)
+        self.state_pub.publish(msg)
+        self.publish_report()
+
+    def draw(self, _event=None):
+        if self.figure_pub is None or self.figure_pub.get_num_connections() == 0:
+            return  # drawing costs CPU; nobody looks
+        with self.lock:
+            angles = self.ctl.positions_dict()
+        if stick_figure.forward_kinematics_function() is None and not self._fk_warned:
+            self._fk_warned = True
+            rospy.logwarn("pepper_sim: peppertrace.core.pepper has no forward_kinematics yet; "
+                          "the stick figure shows a notice instead")
+        img = stick_figure.render_angles(angles, self.cfg["stick_figure_width"],
+                                         self.cfg["stick_figure_height"])
+        self.figure_pub.publish(image_message(img, rospy.Time.now()))
+
+    def spin(self):
+        self.publish_report(force=True)
+        timer = None
+        if self.figure_pub is not None:
+            timer = rospy.Timer(rospy.Duration(1.0 / self.cfg["stick_figure_rate_hz"]), self.draw)
+        rate = rospy.Rate(self.cfg["rate_hz"])
+        try:
+            while not rospy.is_shutdown():
+                self.tick()
+                rate.sleep()
+        except rospy.ROSInterruptException:
+            pass
+        finally:
+            if timer is not None:
+                timer.shutdown()
+
+
+def main(argv=None):
+    rospy.init_node("pepper_sim", argv=argv)
+    try:
+        cfg = pepper_sim_config(rospy.get_param("~", {}), where="pepper_sim's parameters "
+                                "(config/pepper_sim.yaml)")
+    except ValueError as exc:
+        rospy.logfatal("pepper_sim cannot start: %s", exc)
+        return 2
+    sim = PepperSim(cfg)
+    rospy.loginfo("pepper_sim: Pepper's arms at rest, listening on %s and %s, publishing %s at "
+                  "%g Hz", cfg["left_command_topic"], cfg["right_command_topic"],
+                  cfg["joint_states_topic"], cfg["rate_hz"])
+    sim.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
