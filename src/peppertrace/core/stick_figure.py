@@ -81,6 +81,9 @@ def draw_stick_figure(positions, width=480, height=240, title=None):
         label = view if title is None or i else f"{title} - {view}"
         cv2.putText(img, label, (i * half + 6, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.45, TEXT, 1,
                     cv2.LINE_AA)
+    for k, side in enumerate("LR"):
+        cv2.putText(img, f"{side} arm", (6 + 60 * k, height - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                    COLOURS[side], 1, cv2.LINE_AA)
     return img
 
 
