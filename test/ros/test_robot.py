@@ -120,3 +120,12 @@ def test_sim_node_starts_whatever_python3_comes_first_on_path(roscore, rospy_nod
         assert posted.next() == ("connected", {})
     finally:
         handler.disconnect()
+
+
+def test_sim_node_refuses_a_bad_config_key(roscore):
+    import subprocess
+    out = subprocess.run(["rosrun", "peppertrace", "pepper_sim", "__name:=pepper_sim_badcfg",
+                          "_rate:=50"], env=child_env(roscore), capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 2
+    assert "unknown key 'rate'" in out.stdout + out.stderr

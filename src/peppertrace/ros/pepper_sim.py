@@ -19,6 +19,8 @@ from peppertrace.core.robot_config import pepper_sim_config
 from peppertrace.core.sim_controller import SimController, TrajectoryRejected
 from peppertrace.core import stick_figure
 
+REPORT_MIN_INTERVAL_S = 0.2
+
 
 def image_message(img, stamp, frame_id="torso"):
     """A bgr8 sensor_msgs/Image from a (h, w, 3) uint8 array (no cv_bridge needed)."""
@@ -46,6 +48,7 @@ class PepperSim:
         if cfg["stick_figure_rate_hz"] > 0:
             self.figure_pub = rospy.Publisher(cfg["stick_figure_topic"], Image, queue_size=1)
         self._reported = None
+        self._reported_at = 0.0
         self._fk_warned = False
         self.subs = [
             rospy.Subscriber(cfg["left_command_topic"], JointTrajectory, self.on_command,
@@ -73,9 +76,17 @@ class PepperSim:
     def publish_report(self, force=False):
         with self.lock:
             report = self.ctl.report()
-        if force or report != self._reported:
-            self._reported = report
-            self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
+        if not force and report == self._reported:
+            return
+        now = rospy.get_time()
+        # speed_limited grows every step of a limited motion: a few updates a second tell
+        # as much; anything else (a refusal, a clamp) goes out at once.
+        only_speed = self._reported is not None and all(
+            report[k] == self._reported[k] for k in report if k != "speed_limited")
+        if only_speed and not force and now - self._reported_at < REPORT_MIN_INTERVAL_S:
+            return
+        self._reported, self._reported_at = report, now
+        self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
 
     def tick(self):
         now = rospy.get_time()
