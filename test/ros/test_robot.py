@@ -52,10 +52,14 @@ def test_configured_handler_sends_sim_address_to_the_sim(roscore, rospy_node):
     posted = Posted()
     handler = make_robot_handler({"robot": "pepper"}, env=child_env(roscore))
     handler.setup(posted)
+    with pytest.raises(InterfaceError, match="not connected"):
+        handler.start_demonstrating()
     handler.connect("sim", "")
     try:
         assert posted.next() == ("connected", {})
         assert isinstance(handler.active, SimRobotHandler)
+        handler.start_demonstrating()
+        handler.stop_demonstrating()
     finally:
         handler.shutdown()
     assert not handler.is_alive()

@@ -225,6 +225,16 @@ class LaunchedRobotHandler(RobotHandler):
         proc = self.proc
         return proc is not None and proc.poll() is None and self.connected
 
+    # Demonstrating hooks (the spec's START/STOP DEMONSTRATE reach the robot handler too):
+    # the arm controllers already run once connected, so starting only checks that they do.
+    def start_demonstrating(self):
+        if not self.is_alive():
+            raise InterfaceError("the robot is not connected: CONNECT,<ip>,<port> first "
+                                 "(CONNECT,sim for the simulated Pepper)")
+
+    def stop_demonstrating(self):
+        """Nothing to stop: the controllers hold the last commanded pose."""
+
     def shutdown(self):
         self.disconnect()
 
@@ -315,6 +325,16 @@ class ConfiguredRobotHandler(RobotHandler):
 
     def is_alive(self):
         return self.active is not None and self.active.is_alive()
+
+    def start_demonstrating(self):
+        if self.active is None:
+            raise InterfaceError("the robot is not connected: CONNECT,<ip>,<port> first "
+                                 "(CONNECT,sim for the simulated Pepper)")
+        self.active.start_demonstrating()
+
+    def stop_demonstrating(self):
+        if self.active is not None:
+            self.active.stop_demonstrating()
 
     def shutdown(self):
         for handler in self._handlers.values():
