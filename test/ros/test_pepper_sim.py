@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
+from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, MAX_VELOCITY,
                                      OTHER_JOINTS_AT_REST, REST_POSTURE, RIGHT_ARM_JOINTS)
 
 pytestmark = pytest.mark.ros
