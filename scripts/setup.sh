@@ -13,7 +13,7 @@ say() { printf '[setup] %s\n' "$*"; }
 # Debian's own ROS 1 (ros_comm 1.15) for a machine without ROS.
 ROS_PACKAGES="ros-core python3-rospy python3-rosbag python3-roslaunch python3-message-filters
  python3-cv-bridge python3-sensor-msgs python3-std-msgs python3-trajectory-msgs python3-rostest
- catkin catkin-tools rosbash python3-rosnode python3-rostopic python3-rosservice
+ catkin catkin-tools rosbash python3-rosnode python3-rostopic python3-rosservice python3-rospkg
  libstd-msgs-dev librostest-dev ros-std-msgs ros-sensor-msgs ros-trajectory-msgs ros-std-srvs
  python3-std-srvs python3-nose"
 # Tools and test data wanted on any machine, also one with ROS Noetic from its own repository.

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import rospy
+import yaml
 from std_msgs.msg import String
 
 from peppertrace.core import commands, recorder_config
@@ -42,8 +43,7 @@ class DemonstrationRecorder:
         self.player = BagPlayer(dl["data_dir"], dl["topics"], display=show,
                                 speed_fraction=cfg["replay"]["lead_in_speed_fraction"],
                                 replay_speed_fraction=cfg["replay"]["speed_fraction"])
-        robot_cfg = Path(config_path).parent / cfg["robot_config"]
-        self.robot = robot or make_robot_handler(str(robot_cfg), robot=cfg["robot"])
+        self.robot = robot or make_robot_handler(self._robot_config(config_path))
         self.skeletal = RosSkeletalModelSwitch(cfg["skeletal_model_enable_service"],
                                                cfg["color_image_topic"],
                                                cfg["skeletal_model_events_topic"],
@@ -55,6 +55,19 @@ class DemonstrationRecorder:
             {k: v for k, v in cfg["inputs"].items() if v is not None}, self.command, show)
         self._sub = rospy.Subscriber(cfg["gui_commands_topic"], String,
                                      lambda msg: self.command(msg.data), queue_size=100)
+
+    def _robot_config(self, config_path):
+        path = Path(config_path).parent / self.cfg["robot_config"]
+        try:
+            values = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        except OSError as exc:
+            raise ConfigError(f"{path}: cannot read the robot configuration ({exc.strerror}): "
+                              "set robot_config to a file next to this one") from None
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"{path}: not valid YAML ({exc}): fix the syntax") from None
+        if self.cfg["robot"]:
+            values["robot"] = self.cfg["robot"]
+        return values
 
     def command(self, text):
         """Parse a command string (any thread) and post its trigger; errors go to the user."""
@@ -99,6 +112,13 @@ def main(argv=None):
     config_path = rospy.get_param("~config", args.config)
     try:
         cfg = recorder_config.load(config_path)
+        # Launch arguments override the file for the keys people change per run.
+        for key in ("data_dir", "demo_name"):
+            value = rospy.get_param("~" + key, "")
+            if value:
+                cfg["data_logger"][key] = str(Path(value).expanduser()) if key == "data_dir" else value
+        if rospy.get_param("~robot", ""):
+            cfg["robot"] = rospy.get_param("~robot")
         node = DemonstrationRecorder(cfg, config_path)
     except (ConfigError, StatechartError, InterfaceError, ValueError) as exc:
         rospy.logfatal(f"[{RECORDER}] {exc}")

@@ -25,9 +25,9 @@ class RosInformationDisplay(interfaces.InformationDisplay):
         self._last_state = None
 
     def show(self, level, component, text):
-        line = format_log(level, component, text)
-        _LOG.get(level, rospy.loginfo)(line)
-        self._logs.publish(String(line))
+        # rospy's own prefix already says the level in the terminal.
+        _LOG.get(level, rospy.loginfo)(f"[{component}] {text}")
+        self._logs.publish(String(format_log(level, component, text)))
 
     def state_changed(self, snapshot):
         text = json.dumps(snapshot, sort_keys=True)

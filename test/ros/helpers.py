@@ -1,0 +1,44 @@
+"""Helpers for ROS tests: run launch files against the fixture's master, wait for topics."""
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def node_env(roscore_env):
+    env = dict(roscore_env)
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env["PATH"]
+    return env
+
+
+def roslaunch(roscore_env, launch, *args, **kwargs):
+    """Start `roslaunch peppertrace <launch> args...` on the fixture's master."""
+    return subprocess.Popen(["roslaunch", "--wait", "peppertrace", launch, *args],
+                            env=node_env(roscore_env), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True, **kwargs)
+
+
+def stop(proc, timeout=15):
+    """SIGINT like a user's Ctrl-C, then harder; returns the output."""
+    import signal
+
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGINT)
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+    return proc.stdout.read() if proc.stdout else ""
+
+
+def wait_until(predicate, timeout, what, step=0.05):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        time.sleep(step)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
