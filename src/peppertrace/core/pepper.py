@@ -2,7 +2,10 @@
 
 Angles are radians; frames are the torso's (x forward, y left, z up).
 """
+import math
 from types import MappingProxyType
+
+import numpy as np
 
 LEFT_ARM_JOINTS = ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw")
 RIGHT_ARM_JOINTS = ("RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw")
@@ -47,3 +50,136 @@ ARM_COMMAND_TOPICS = MappingProxyType({
     "left": "/pepper_dcm/LeftArm_controller/command",
     "right": "/pepper_dcm/RightArm_controller/command",
 })
+
+# --- kinematics ---------------------------------------------------------------------------
+# Offsets from pepper_description (FACTS.md section 1), left arm; the right mirrors y.
+# qibullet's URDF puts the shoulders at z 0.22582 (another torso origin): directions agree.
+SHOULDER_OFFSET = (-0.057, 0.14974, 0.08682)
+# The elbow is not on the shoulder's x axis: ignoring the 0.015 m puts the arm ~4.7 deg off.
+ELBOW_OFFSET = (0.1812, 0.015, 0.00013)
+# The forearm frame is pitched by this about y at the elbow-yaw joint (URDF rpy 0 -0.157079 0).
+FOREARM_PITCH = -0.157079
+WRIST_OFFSET = 0.15
+HAND_OFFSET = 0.025
+
+# Aldebaran's collision limit: LElbowRoll may not go below -78 deg while LElbowYaw <= -60 deg
+# (the forearm would hit the torso); mirrored on the right.
+COLLISION_ELBOW_YAW = math.radians(60.0)
+COLLISION_ELBOW_ROLL = math.radians(78.0)
+
+FK_POINTS = ("LShoulder", "LElbow", "LWrist", "LHand", "RShoulder", "RElbow", "RWrist", "RHand")
+
+LOWER = np.array([JOINT_LIMITS[j][0] for j in ARM_JOINTS])
+UPPER = np.array([JOINT_LIMITS[j][1] for j in ARM_JOINTS])
+MAX_VELOCITY_VECTOR = np.array([MAX_VELOCITY[j] for j in ARM_JOINTS])
+REST_VECTOR = np.array([REST_POSTURE[j] for j in ARM_JOINTS])
+_INDEX = {name: i for i, name in enumerate(ARM_JOINTS)}
+
+
+def angles_to_vector(angles, default=0.0):
+    """Dict of joint -> rad (missing joints at `default`) to the 10-vector in ARM_JOINTS order."""
+    return np.array([float(angles.get(j, default)) for j in ARM_JOINTS])
+
+
+def vector_to_angles(vector):
+    """10-vector in ARM_JOINTS order to a dict of joint -> rad (plain floats)."""
+    return dict(zip(ARM_JOINTS, (float(v) for v in vector)))
+
+
+def _rot_y(a):
+    c, s = np.cos(a), np.sin(a)
+    z, o = np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+
+
+def _rot_z(a):
+    c, s = np.cos(a), np.sin(a)
+    z, o = np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def _rot_x(a):
+    c, s = np.cos(a), np.sin(a)
+    z, o = np.zeros_like(a), np.ones_like(a)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2)
+
+
+def forward_kinematics_batch(q):
+    """Vectorised FK: `q` is (N, 10) in ARM_JOINTS order; returns FK_POINTS -> (N, 3) arrays.
+
+    Also returns "LForearmFrame"/"RForearmFrame": (N, 3, 3) rotations of the wrist-yaw link
+    (columns are its axes in the torso frame), which the retargeting tests use for the hand.
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    out = {}
+    for side, sign, base in (("L", 1.0, 0), ("R", -1.0, 5)):
+        pitch, roll, eyaw, eroll, wyaw = (q[:, base + k] for k in range(5))
+        shoulder = np.array([SHOULDER_OFFSET[0], sign * SHOULDER_OFFSET[1], SHOULDER_OFFSET[2]])
+        r_upper = _rot_y(pitch) @ _rot_z(roll)
+        elbow_offset = np.array([ELBOW_OFFSET[0], sign * ELBOW_OFFSET[1], ELBOW_OFFSET[2]])
+        elbow = shoulder + r_upper @ elbow_offset
+        r_fore = r_upper @ _rot_y(np.full_like(pitch, FOREARM_PITCH)) @ _rot_x(eyaw) @ _rot_z(eroll)
+        axis = r_fore[:, :, 0]
+        wrist = elbow + WRIST_OFFSET * axis
+        out[side + "Shoulder"] = np.broadcast_to(shoulder, elbow.shape).copy()
+        out[side + "Elbow"] = elbow
+        out[side + "Wrist"] = wrist
+        out[side + "Hand"] = wrist + HAND_OFFSET * axis
+        out[side + "WristFrame"] = r_fore @ _rot_x(wyaw)
+    return out
+
+
+def forward_kinematics(angles):
+    """Shoulder, elbow, wrist and hand positions (numpy (3,), metres, torso frame) of both arms.
+
+    `angles` maps joint names to radians; joints not given are at 0. Keys are FK_POINTS.
+    """
+    points = forward_kinematics_batch(angles_to_vector(angles)[None, :])
+    return {name: points[name][0] for name in FK_POINTS}
+
+
+def elbow_roll_limits(side, elbow_yaw):
+    """(lower, upper) of the elbow roll of arm `side` ("L"/"R") given its elbow yaw.
+
+    The plain URDF limits, narrowed by Aldebaran's collision limit (FACTS.md): with
+    LElbowYaw <= -60 deg, LElbowRoll >= -78 deg; with RElbowYaw >= 60 deg, RElbowRoll <= 78 deg.
+    """
+    side = str(side)[:1].upper()
+    if side not in ("L", "R"):
+        raise ValueError(f"side {side!r} is neither 'L' nor 'R'")
+    lo, hi = JOINT_LIMITS[side + "ElbowRoll"]
+    if side == "L":
+        if elbow_yaw <= -COLLISION_ELBOW_YAW:
+            lo = max(lo, -COLLISION_ELBOW_ROLL)
+    elif side == "R":
+        if elbow_yaw >= COLLISION_ELBOW_YAW:
+            hi = min(hi, COLLISION_ELBOW_ROLL)
+    return lo, hi
+
+
+def clamp_to_limits(vector):
+    """Copy of a 10-vector clamped into the joint limits and the elbow collision limit.
+
+    The elbow yaw is clamped first because it decides which elbow-roll range applies.
+    Non-finite entries are left as they are: refusing them is the safety stage's job.
+    """
+    out = np.minimum(np.maximum(np.asarray(vector, dtype=float), LOWER), UPPER)
+    if out[2] <= -COLLISION_ELBOW_YAW and out[3] < -COLLISION_ELBOW_ROLL:
+        out[3] = -COLLISION_ELBOW_ROLL
+    if out[7] >= COLLISION_ELBOW_YAW and out[8] > COLLISION_ELBOW_ROLL:
+        out[8] = COLLISION_ELBOW_ROLL
+    return out
+
+
+def within_limits(vector, tol=1e-9):
+    """True when a 10-vector is finite and inside all limits, the collision limit included."""
+    v = np.asarray(vector, dtype=float)
+    if v.shape != (10,) or not np.all(np.isfinite(v)):
+        return False
+    if np.any(v < LOWER - tol) or np.any(v > UPPER + tol):
+        return False
+    if v[2] <= -COLLISION_ELBOW_YAW and v[3] < -COLLISION_ELBOW_ROLL - tol:
+        return False
+    if v[7] >= COLLISION_ELBOW_YAW and v[8] > COLLISION_ELBOW_ROLL + tol:
+        return False
+    return True
