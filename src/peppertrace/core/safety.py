@@ -1,0 +1,108 @@
+"""The last stage before a robot: limits, the elbow collision limit, speed, and NaN refusal.
+
+`SafetyStage.apply(vector10, t)` returns the command to send and a SafetyReport saying what
+it changed. Order: refuse non-finite input, clamp to the limits (collision limit included),
+then limit each joint's speed to `speed_fraction` of its maximum over the time since the
+last command, keeping the speed-limited step out of the collision zone.
+
+Refused input (NaN/inf anywhere) holds the last safe command. Before any safe command exists
+there is nothing safe to hold, so the stage answers None for the command (and says so in the
+report): the caller sends nothing, which is what the robot's own controllers do best. We do
+not invent REST_POSTURE here, because jumping to it from wherever the arm really is could
+be the fastest move of the session; the replay helper moves there with a minimum-jerk
+trajectory (peppertrace.core.trajectory) when it is wanted.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, MAX_VELOCITY_VECTOR,
+                     clamp_to_limits)
+
+_EDGE = COLLISION_ELBOW_YAW - 1e-6
+
+
+def _keep_out_of_collision(v, last):
+    """A speed-limited step may enter the collision zone (elbow yaw past 60 deg while the
+    roll is still past 78 deg): then the yaw waits at the zone's edge until the roll is out,
+    instead of the roll jumping (both moves stay within their speed steps)."""
+    for yaw, roll, sign in ((2, 3, -1.0), (7, 8, 1.0)):
+        if sign * v[yaw] >= COLLISION_ELBOW_YAW and sign * v[roll] > COLLISION_ELBOW_ROLL:
+            if sign * last[yaw] < COLLISION_ELBOW_YAW:
+                v[yaw] = sign * _EDGE
+            else:
+                v[roll] = sign * COLLISION_ELBOW_ROLL
+
+
+@dataclass
+class SafetyReport:
+    """What one `apply` changed. Joint lists use Pepper's names."""
+
+    clamped: list = field(default_factory=list)
+    speed_limited: list = field(default_factory=list)
+    refused: bool = False
+    reason: str = ""
+
+    @property
+    def changed(self):
+        return self.refused or bool(self.clamped) or bool(self.speed_limited)
+
+
+class SafetyStage:
+    """Clamp, speed-limit and refuse; counts what it did in `counters`."""
+
+    def __init__(self, speed_fraction=0.5, max_velocity=None):
+        if not 0 < speed_fraction <= 1:
+            raise ValueError(f"safety.speed_fraction = {speed_fraction!r}: expected a number "
+                             "in (0, 1] (the fraction of each joint's maximum speed)")
+        self.speed_fraction = float(speed_fraction)
+        vmax = MAX_VELOCITY_VECTOR if max_velocity is None else np.asarray(max_velocity, float)
+        self.max_step_speed = vmax * self.speed_fraction
+        self.last = None
+        self.last_t = None
+        self.counters = {"commands": 0, "refused": 0, "clamped": 0, "speed_limited": 0}
+
+    def reset(self, last_command=None, t=None):
+        """Start again; with `last_command`, from where the robot is (e.g. its joint states)."""
+        self.last = None
+        self.last_t = None
+        if last_command is not None:
+            v = np.array(last_command, dtype=float)
+            if v.shape == (10,) and np.all(np.isfinite(v)):
+                self.last = clamp_to_limits(v)
+                self.last_t = t
+
+    def apply(self, vector, t):
+        """(command 10-vector or None, SafetyReport) for the wanted angles `vector` at time t."""
+        report = SafetyReport()
+        x = np.array(vector, dtype=float).reshape(-1)
+        if x.shape != (10,) or not np.all(np.isfinite(x)):
+            report.refused = True
+            bad = [ARM_JOINTS[i] for i in np.flatnonzero(~np.isfinite(x))] if x.shape == (10,) \
+                else []
+            report.reason = (f"refused non-finite angles ({', '.join(bad)})" if bad else
+                             f"refused a vector of shape {x.shape}, expected (10,)")
+            if self.last is None:
+                report.reason += "; no safe command yet, so nothing is sent"
+            else:
+                report.reason += "; holding the last safe command"
+            self.counters["refused"] += 1
+            return (None if self.last is None else self.last.copy()), report
+        c = clamp_to_limits(x)
+        moved = np.abs(c - x) > 1e-12
+        report.clamped = [ARM_JOINTS[i] for i in np.flatnonzero(moved)]
+        if self.last is not None and self.last_t is not None:
+            dt = max(float(t) - self.last_t, 0.0)
+            step = self.max_step_speed * dt
+            lo, hi = self.last - step, self.last + step
+            limited = np.minimum(np.maximum(c, lo), hi)
+            _keep_out_of_collision(limited, self.last)
+            slow = np.abs(limited - c) > 1e-12
+            report.speed_limited = [ARM_JOINTS[i] for i in np.flatnonzero(slow)]
+            c = limited
+        self.last = c
+        self.last_t = float(t)
+        self.counters["commands"] += 1
+        self.counters["clamped"] += bool(report.clamped)
+        self.counters["speed_limited"] += bool(report.speed_limited)
+        return c.copy(), report
