@@ -6,8 +6,9 @@ passes its input through, and says so once through `logging` and its `notice` at
 Parameters come from config keys ``filter.<name>.<param>``; each class documents its
 defaults in ``DEFAULTS``. Adding a filter is one class here and one entry in FILTERS.
 
-No filter returns NaN or stale data: a non-finite input is passed through untouched (the
-safety stage refuses it) and does not enter the filter's state.
+No filter turns finite input into NaN, and a non-finite input never enters a filter's state:
+its bad joints hold the last output (before any output it is returned as it is, and the
+safety stage refuses it).
 """
 import logging
 import math
@@ -64,8 +65,14 @@ class Filter:
         x = np.array(vector, dtype=float)
         if x.shape != (N_JOINTS,):
             raise ValueError(f"filter input has shape {x.shape}: expected ({N_JOINTS},)")
-        if not np.all(np.isfinite(x)):
-            return x  # never into the state; the safety stage holds the last safe command
+        bad = ~np.isfinite(x)
+        if bad.any():
+            # Never into the state. Joints with an output so far hold it; without one the
+            # input goes back as it is, for the safety stage to refuse.
+            if self.last is not None:
+                x[bad] = self.last[bad]
+                self.last = x
+            return x
         if not self._started:
             self._started = True
             self._start(x)
