@@ -250,11 +250,6 @@ class OneEuroFilter(Filter):
         self._dx = np.zeros(N_JOINTS)
         self._t = None
 
-    @staticmethod
-    def _alpha(cutoff, dt):
-        tau = 1.0 / (2.0 * math.pi * cutoff)
-        return 1.0 / (1.0 + tau / dt)
-
     def _step(self, x, t):
         if self._x is None:
             self._reset(x)
@@ -264,13 +259,13 @@ class OneEuroFilter(Filter):
         else:
             dt = t - self._t
         self._t = t
-        dx = (x - self._x) / dt
-        a_d = self._alpha(self.d_cutoff, dt)
-        self._dx = self._dx + a_d * (dx - self._dx)
-        cutoff = self.min_cutoff + self.beta * np.abs(self._dx)
-        tau = 1.0 / (2.0 * math.pi * cutoff)
-        a = 1.0 / (1.0 + tau / dt)
-        self._x = self._x + a * (x - self._x)
+        # alpha = 1 / (1 + tau / dt) with tau = 1 / (2 pi cutoff), written as w / (1 + w).
+        k = 2.0 * math.pi * dt
+        delta = x - self._x
+        wd = k * self.d_cutoff
+        self._dx = self._dx + (wd / (1.0 + wd)) * (delta / dt - self._dx)
+        w = k * (self.min_cutoff + self.beta * np.abs(self._dx))
+        self._x = self._x + (w / (1.0 + w)) * delta
         return self._x
 
 

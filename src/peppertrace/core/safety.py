@@ -12,14 +12,25 @@ not invent REST_POSTURE here, because jumping to it from wherever the arm really
 be the fastest move of the session; the replay helper moves there with a minimum-jerk
 trajectory (peppertrace.core.trajectory) when it is wanted.
 """
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, MAX_VELOCITY_VECTOR,
-                     clamp_to_limits)
+from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, LOWER,
+                     MAX_VELOCITY_VECTOR, UPPER, clamp_to_limits)
 
 _EDGE = COLLISION_ELBOW_YAW - 1e-6
+_LOWER = LOWER.tolist()
+_UPPER = UPPER.tolist()
+_isfinite = math.isfinite
+
+
+def _collision_clamp(v):
+    if v[2] <= -COLLISION_ELBOW_YAW and v[3] < -COLLISION_ELBOW_ROLL:
+        v[3] = -COLLISION_ELBOW_ROLL
+    if v[7] >= COLLISION_ELBOW_YAW and v[8] > COLLISION_ELBOW_ROLL:
+        v[8] = COLLISION_ELBOW_ROLL
 
 
 def _keep_out_of_collision(v, last):
@@ -58,6 +69,8 @@ class SafetyStage:
         self.speed_fraction = float(speed_fraction)
         vmax = MAX_VELOCITY_VECTOR if max_velocity is None else np.asarray(max_velocity, float)
         self.max_step_speed = vmax * self.speed_fraction
+        self._max_step_speed = self.max_step_speed.tolist()
+        self.last_list = None
         self.last = None
         self.last_t = None
         self.counters = {"commands": 0, "refused": 0, "clamped": 0, "speed_limited": 0}
@@ -70,39 +83,55 @@ class SafetyStage:
             v = np.array(last_command, dtype=float)
             if v.shape == (10,) and np.all(np.isfinite(v)):
                 self.last = clamp_to_limits(v)
+                self.last_list = self.last.tolist()
                 self.last_t = t
 
     def apply(self, vector, t):
         """(command 10-vector or None, SafetyReport) for the wanted angles `vector` at time t."""
         report = SafetyReport()
-        x = np.array(vector, dtype=float).reshape(-1)
-        if x.shape != (10,) or not np.all(np.isfinite(x)):
-            report.refused = True
-            bad = [ARM_JOINTS[i] for i in np.flatnonzero(~np.isfinite(x))] if x.shape == (10,) \
-                else []
-            report.reason = (f"refused non-finite angles ({', '.join(bad)})" if bad else
-                             f"refused a vector of shape {x.shape}, expected (10,)")
-            if self.last is None:
-                report.reason += "; no safe command yet, so nothing is sent"
+        # Plain floats: for one 10-vector a Python loop beats a dozen numpy calls.
+        try:
+            if isinstance(vector, np.ndarray) and vector.dtype == np.float64:
+                x = vector.ravel().tolist()
             else:
-                report.reason += "; holding the last safe command"
-            self.counters["refused"] += 1
-            return (None if self.last is None else self.last.copy()), report
-        c = clamp_to_limits(x)
-        moved = np.abs(c - x) > 1e-12
-        report.clamped = [ARM_JOINTS[i] for i in np.flatnonzero(moved)]
+                x = [float(v) for v in np.ravel(vector)]
+        except (TypeError, ValueError):
+            x = []
+        if len(x) != 10 or not all(map(_isfinite, x)):
+            return self._refuse(x, report)
+        c = [lo if v < lo else (hi if v > hi else v) for v, lo, hi in zip(x, _LOWER, _UPPER)]
+        _collision_clamp(c)
+        report.clamped = [j for j, a, b in zip(ARM_JOINTS, x, c) if a != b]
         if self.last is not None and self.last_t is not None:
-            dt = max(float(t) - self.last_t, 0.0)
-            step = self.max_step_speed * dt
-            lo, hi = self.last - step, self.last + step
-            limited = np.minimum(np.maximum(c, lo), hi)
-            _keep_out_of_collision(limited, self.last)
-            slow = np.abs(limited - c) > 1e-12
-            report.speed_limited = [ARM_JOINTS[i] for i in np.flatnonzero(slow)]
+            dt = float(t) - self.last_t
+            dt = dt if dt > 0.0 else 0.0
+            last = self.last_list
+            limited = []
+            for v, l, vmax in zip(c, last, self._max_step_speed):
+                step = vmax * dt
+                limited.append(l - step if v < l - step else (l + step if v > l + step else v))
+            _keep_out_of_collision(limited, last)
+            report.speed_limited = [j for j, a, b in zip(ARM_JOINTS, c, limited) if a != b]
             c = limited
-        self.last = c
+        self.last_list = c
+        self.last = np.array(c)
         self.last_t = float(t)
         self.counters["commands"] += 1
         self.counters["clamped"] += bool(report.clamped)
         self.counters["speed_limited"] += bool(report.speed_limited)
-        return c.copy(), report
+        return self.last.copy(), report
+
+    def _refuse(self, x, report):
+        report.refused = True
+        if len(x) == 10:
+            bad = [j for j, v in zip(ARM_JOINTS, x) if not _isfinite(v)]
+            report.reason = f"refused non-finite angles ({', '.join(bad)})"
+        else:
+            report.reason = (f"refused a vector of {len(x)} numbers: expected 10 angles "
+                             "in ARM_JOINTS order")
+        if self.last is None:
+            report.reason += "; no safe command yet, so nothing is sent"
+        else:
+            report.reason += "; holding the last safe command"
+        self.counters["refused"] += 1
+        return (None if self.last is None else self.last.copy()), report
