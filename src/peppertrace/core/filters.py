@@ -207,20 +207,37 @@ class BiologicalFilter(Filter):
         self._seg = None
 
     def _reset(self, x):
-        self._seg = None if x is None else (None, x, np.zeros(N_JOINTS), np.zeros(N_JOINTS), x)
+        self._seg = None if x is None else (None, x, None)
 
     def _state(self, t):
-        t0, p0, v0, a0, p1 = self._seg
+        """Position, velocity, acceleration of the current segment at time t."""
+        t0, p1, coef = self._seg
         if t0 is None:
-            return p0, v0, a0
-        from .trajectory import quintic_state
-        return quintic_state(p0, v0, a0, p1, self.duration, t - t0)
+            z = np.zeros(N_JOINTS)
+            return p1, z, z
+        tau = t - t0
+        if tau >= self.duration:
+            z = np.zeros(N_JOINTS)
+            return p1, z, z
+        tau = max(tau, 0.0)
+        c0, c1, c2, c3, c4, c5 = coef
+        p = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
+        v = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
+        a = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + 20.0 * c5 * tau))
+        return p, v, a
 
     def _step(self, x, t):
         if self._seg is None:
             self._reset(x)
         p, v, a = self._state(t)
-        self._seg = (t, p, v, a, x)
+        # Quintic from (p, v, a) to x at rest after `duration` (trajectory.quintic_state's
+        # coefficients, computed once per segment).
+        T = self.duration
+        h = x - p
+        c3 = (20.0 * h - 12.0 * v * T - 3.0 * a * T * T) / (2.0 * T ** 3)
+        c4 = (-30.0 * h + 16.0 * v * T + 3.0 * a * T * T) / (2.0 * T ** 4)
+        c5 = (12.0 * h - 6.0 * v * T - a * T * T) / (2.0 * T ** 5)
+        self._seg = (t, x, (p, v, 0.5 * a, c3, c4, c5))
         return p
 
 
