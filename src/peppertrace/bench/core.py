@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 from ..core.filters import make_filter
-from ..core.pepper import (ARM_JOINTS, JOINT_LIMITS, MAX_VELOCITY, REST_VECTOR, _rot_x, _rot_y,
+from ..core.pepper import (ARM_JOINTS, JOINT_LIMITS, MAX_VELOCITY, _rot_y,
                            _rot_z, ELBOW_OFFSET, FOREARM_PITCH, elbow_roll_limits)
 from ..core.retargeting import landmarks_to_vector
 from ..core.safety import SafetyStage
