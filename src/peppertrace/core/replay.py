@@ -6,8 +6,7 @@ arm then holds the last commanded pose. Before the first recorded pose it stream
 minimum-jerk lead-in from where the arms are, slow enough that no joint exceeds a fraction of
 its maximum speed: the robot never jumps.
 
-`min_jerk` / `min_jerk_duration` match `peppertrace.core.trajectory.minimum_jerk` /
-`min_jerk_duration` (written on another branch); once merged these can delegate there.
+The minimum-jerk profile itself is `peppertrace.core.trajectory`'s.
 """
 import math
 from dataclasses import dataclass, field
@@ -15,12 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from peppertrace.core.pepper import JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY, RIGHT_ARM_JOINTS
+from peppertrace.core.trajectory import min_jerk_duration as trajectory_duration
+from peppertrace.core.trajectory import minimum_jerk
 
 ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
-
-# Peak speed of a minimum-jerk motion is 15/8 of the mean speed.
-_MIN_JERK_PEAK = 1.875
-
 
 @dataclass
 class Recording:
@@ -40,19 +37,14 @@ class Recording:
 
 def min_jerk(q0, q1, T, t):
     """Position at time t of the minimum-jerk motion from q0 (t=0) to q1 (t=T), at rest at both."""
-    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
-    s = min(max(t / T, 0.0), 1.0) if T > 0 else 1.0
-    return q0 + (q1 - q0) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    return minimum_jerk(q0, q1, T, t)
 
 
 def min_jerk_duration(q0, q1, speed_fraction, joints=None, min_duration=0.5):
-    """Shortest duration that keeps every joint under speed_fraction of its maximum speed."""
-    if not 0 < speed_fraction <= 1:
-        raise ValueError(f"speed_fraction {speed_fraction} must be in (0, 1]")
-    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
-    vmax = np.array([MAX_VELOCITY[j] for j in joints]) if joints else np.full(q0.shape, 1.0)
-    need = _MIN_JERK_PEAK * np.abs(q1 - q0) / (vmax * speed_fraction)
-    return float(max(min_duration, need.max(initial=0.0)))
+    """Shortest duration, at least `min_duration`, keeping every joint of `joints` under
+    speed_fraction of its maximum speed (unit speeds when no joints are named)."""
+    vmax = [MAX_VELOCITY[j] for j in joints] if joints else np.ones(np.shape(q0))
+    return max(min_duration, trajectory_duration(q0, q1, speed_fraction, max_velocity=vmax))
 
 
 def lead_in(q_now, q_first, duration, rate_hz):
@@ -62,7 +54,7 @@ def lead_in(q_now, q_first, duration, rate_hz):
     """
     n = max(1, math.ceil(duration * rate_hz - 1e-9))
     times = np.arange(1, n + 1) * (duration / n)
-    positions = np.array([min_jerk(q_now, q_first, duration, t) for t in times])
+    positions = minimum_jerk(q_now, q_first, duration, times)
     return times, positions
 
 
