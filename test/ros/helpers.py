@@ -1,7 +1,9 @@
 """Helpers for ROS tests: run launch files against the fixture's master, wait for topics."""
 import os
+import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -15,16 +17,26 @@ def node_env(roscore_env):
 
 
 def roslaunch(roscore_env, launch, *args, **kwargs):
-    """Start `roslaunch peppertrace <launch> args...` on the fixture's master."""
-    return subprocess.Popen(["roslaunch", "--wait", "peppertrace", launch, *args],
-                            env=node_env(roscore_env), stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True, start_new_session=True, **kwargs)
+    """Start `roslaunch peppertrace <launch> args...` on the fixture's master.
+
+    Output goes to a temporary file, never a pipe: a pipe nobody reads fills up and blocks
+    every node that prints. `stop()` returns the output.
+    """
+    log = tempfile.NamedTemporaryFile("w+", prefix="roslaunch-", suffix=".log", delete=False)
+    proc = subprocess.Popen(["roslaunch", "--wait", "peppertrace", launch, *args],
+                            env=node_env(roscore_env), stdout=log, stderr=subprocess.STDOUT,
+                            text=True, start_new_session=True, **kwargs)
+    proc.log_path = log.name
+    return proc
+
+
+def output(proc):
+    with open(proc.log_path, encoding="utf-8", errors="replace") as f:
+        return f.read()
 
 
 def stop(proc, timeout=15):
     """SIGINT like a user's Ctrl-C, then harder; returns the output."""
-    import signal
-
     if proc.poll() is None:
         try:
             os.killpg(proc.pid, signal.SIGINT)
@@ -32,7 +44,7 @@ def stop(proc, timeout=15):
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait(5)
-    return proc.stdout.read() if proc.stdout else ""
+    return output(proc)
 
 
 def wait_until(predicate, timeout, what, step=0.05):

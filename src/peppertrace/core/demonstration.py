@@ -138,7 +138,10 @@ class DemonstrationModel:
     def show_demos(self, probe=False, **_):
         if probe or self.library is None:
             return
-        self.display.demos(self.library.list())
+        listing = self.library.list()
+        self.info(LOGGER, f"{len(listing)} demo(s) in the library: "
+                          f"{', '.join(d['name'] for d in listing) or 'none yet'}")
+        self.display.demos(listing)
 
     def remove_demo(self, name=None, probe=False, **_):
         if probe or self.library is None:
