@@ -1,0 +1,43 @@
+# demonstration_gui node (peppertrace.gui.config.SCHEMA lists every key, its type and default).
+gui_system_logs_topic: /gui/system_logs
+gui_commands_topic: /gui/commands
+skeletal_model_feed_topic: /mediapipe/image_feed
+joint_angles_topic: /peppertrace/joint_angles
+joint_states_topic: /joint_states
+state_topic: /peppertrace/state
+demos_topic: /peppertrace/demos
+# Where BROWSE opens: keep it equal to demonstration_recorder's data_dir.
+data_dir: ~/peppertrace_data
+robot_ip: 127.0.0.1
+robot_port: 9559
+plot_window_s: 10.0
+redraw_hz: 30.0
+max_sample_rate_hz: 100.0
+limit_margin_rad: 0.02
+log_max_lines: 2000
+record_kinds: [estimated_angles, measured_angles, camera, skeleton_feed]
+record_default: [estimated_angles, measured_angles]
+default_filter: none
+# Qt key sequences for the buttons (shown in their text).
+button_shortcuts:
+  connect: Ctrl+K
+  disconnect: Ctrl+Shift+K
+  start_demonstrate: F5
+  stop_demonstrate: Shift+F5
+  start_record: F6
+  stop_record: Shift+F6
+  start_replay: F7
+  stop_replay: Shift+F7
+  browse: Ctrl+O
+  clear_log: Ctrl+L
+  list_demos: F9
+  replay_demo: Ctrl+P
+  rename_demo: F2
+  delete_demo: Del
+# The recorder's keyboard and pedal bindings, also active while the window has focus.
+key_bindings:
+  TOGGLE_RECORD: [Space, PgDown]
+  TOGGLE_DEMONSTRATE: [D, PgUp]
+  REPLAY_LAST: [R]
+  STOP_ALL: [Escape]
+window_size: [1600, 980]

@@ -1,0 +1,68 @@
+"""Builds and runs the demonstration GUI inside an already initialised rospy node."""
+import signal
+import sys
+
+import rospy
+from PyQt5.QtCore import QMetaObject, Qt, QTimer
+from PyQt5.QtWidgets import QApplication
+
+from peppertrace.gui.main_window import MainWindow
+from peppertrace.gui.ros_bridge import RosBridge
+
+
+def create_window(config):
+    """The window and its ROS bridge (subscriptions start now)."""
+    return MainWindow(config, RosBridge(config))
+
+
+def ask_for_demos_once(window):
+    """Send LIST_DEMOS when the recorder's first state shows it is up (and allows it)."""
+    def first_state(_text):
+        window.bridge.state_received.disconnect(first_state)
+        if window.state.received and window.state.refusal("LIST_DEMOS") is None:
+            window.send("LIST_DEMOS")
+    window.bridge.state_received.connect(first_state)
+
+
+def run(config, unit_test=False, step_s=1.0):
+    """Show the window until it is closed, Ctrl+C or ROS shutdown; returns an exit code."""
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setApplicationName("PepperTrace")
+    window = create_window(config)
+    window.show()
+    rospy.loginfo("Sub to: %s", config["gui_system_logs_topic"])
+    rospy.loginfo("Performing Unit Test: %s", unit_test)
+    result = {"code": 0}
+
+    def quit_app(*_):
+        # From a signal handler or a rospy thread: let the Qt thread do the quitting.
+        QMetaObject.invokeMethod(app, "quit", Qt.QueuedConnection)
+
+    signal.signal(signal.SIGINT, quit_app)
+    signal.signal(signal.SIGTERM, quit_app)
+    rospy.on_shutdown(quit_app)
+    # Python runs signal handlers only between byte codes: wake it up now and then.
+    wake = QTimer()
+    wake.timeout.connect(lambda: None)
+    wake.start(200)
+
+    if unit_test:
+        from peppertrace.gui.self_test import SelfTest
+
+        test = SelfTest(window, step_s=step_s)
+
+        def done(ok):
+            result["code"] = 0 if ok else 1
+            app.quit()
+        test.finished.connect(done)
+        QTimer.singleShot(int(step_s * 1000), test.start)
+    else:
+        ask_for_demos_once(window)
+
+    app.exec_()
+    wake.stop()
+    window.shutdown()
+    window.close()
+    window.deleteLater()
+    app.processEvents()
+    return result["code"]

@@ -1,0 +1,127 @@
+"""The GUI's ROS side: subscribers that only fill buffers or emit Qt signals, one publisher.
+
+rospy runs every subscriber callback in its own thread. Those callbacks never touch a widget:
+low-rate text (logs, state, demo list) goes through queued Qt signals to the main thread;
+high-rate data (angles, camera frames) goes into locked buffers that the window's redraw
+timer reads. The node itself (rospy.init_node) belongs to the caller, so the bridge can share
+a test process's node.
+"""
+import threading
+import time
+
+import numpy as np
+import rospy
+from PyQt5.QtCore import QObject, pyqtSignal
+from sensor_msgs.msg import Image, JointState
+from std_msgs.msg import String
+
+from peppertrace.core.pepper import ARM_JOINTS
+from peppertrace.gui.buffers import JointBuffer, LatestSlot, NameMapper, buffer_capacity
+
+_CHANNELS = {"bgr8": 3, "rgb8": 3, "bgra8": 4, "rgba8": 4, "mono8": 1, "8UC1": 1, "8UC3": 3}
+
+
+def image_to_bgr(msg):
+    """A sensor_msgs/Image as an (h, w, 3) uint8 BGR array; ValueError for other encodings."""
+    channels = _CHANNELS.get(msg.encoding)
+    if channels is None:
+        raise ValueError(f"feed encoding '{msg.encoding}' is not shown: publish bgr8")
+    row = np.frombuffer(msg.data, dtype=np.uint8)
+    if msg.step < msg.width * channels or len(row) < msg.step * msg.height:
+        raise ValueError(f"feed image {msg.width}x{msg.height} has only {len(row)} bytes")
+    img = row[:msg.step * msg.height].reshape(msg.height, msg.step)[:, :msg.width * channels]
+    img = img.reshape(msg.height, msg.width, channels)
+    if channels == 1:
+        img = np.repeat(img, 3, axis=2)
+    elif msg.encoding.startswith("rgb"):
+        img = img[..., 2::-1]
+    elif channels == 4:
+        img = img[..., :3]
+    return np.ascontiguousarray(img)
+
+
+class RosBridge(QObject):
+    """Subscribes and publishes on the configured topics of an already initialised node."""
+
+    log_received = pyqtSignal(str)
+    state_received = pyqtSignal(str)
+    demos_received = pyqtSignal(str)
+    #: (level, text) for problems found in the bridge itself, shown in the log box.
+    problem = pyqtSignal(str, str)
+
+    def __init__(self, config, parent=None):
+        super().__init__(parent)
+        self.config = config
+        cap = buffer_capacity(config["plot_window_s"], config["max_sample_rate_hz"])
+        self.commanded = JointBuffer(cap, len(ARM_JOINTS))
+        self.measured = JointBuffer(cap, len(ARM_JOINTS))
+        self.frame = LatestSlot()
+        self._cmd_names = NameMapper(ARM_JOINTS)
+        self._meas_names = NameMapper(ARM_JOINTS)
+        self._feed_error = None
+        self._lock = threading.Lock()
+        self._closed = False
+        self.publisher = rospy.Publisher(config["gui_commands_topic"], String, queue_size=20)
+        self._subs = [
+            rospy.Subscriber(config["gui_system_logs_topic"], String, self._on_log,
+                             queue_size=200),
+            rospy.Subscriber(config["state_topic"], String, self._on_state, queue_size=10),
+            rospy.Subscriber(config["demos_topic"], String, self._on_demos, queue_size=10),
+            rospy.Subscriber(config["joint_angles_topic"], JointState, self._on_commanded,
+                             queue_size=50),
+            rospy.Subscriber(config["joint_states_topic"], JointState, self._on_measured,
+                             queue_size=50),
+            rospy.Subscriber(config["skeletal_model_feed_topic"], Image, self._on_feed,
+                             queue_size=1, buff_size=2 ** 24),
+        ]
+
+    # ---- ROS threads: fill buffers or emit signals, nothing else ----
+    def _on_log(self, msg):
+        if not self._closed:
+            self.log_received.emit(msg.data)
+
+    def _on_state(self, msg):
+        if not self._closed:
+            self.state_received.emit(msg.data)
+
+    def _on_demos(self, msg):
+        if not self._closed:
+            self.demos_received.emit(msg.data)
+
+    def _on_commanded(self, msg):
+        self.commanded.append(time.monotonic(),
+                              self._cmd_names.vector(msg.name, msg.position))
+
+    def _on_measured(self, msg):
+        self.measured.append(time.monotonic(),
+                             self._meas_names.vector(msg.name, msg.position))
+
+    def _on_feed(self, msg):
+        try:
+            self.frame.put(image_to_bgr(msg))
+            self._feed_error = None
+        except ValueError as exc:
+            # Say it once per kind of problem, not 30 times a second.
+            if str(exc) != self._feed_error and not self._closed:
+                self._feed_error = str(exc)
+                self.problem.emit("WARN", f"[GUI] {exc}")
+
+    # ---- Qt thread ----
+    def publish(self, command):
+        """Publish one /gui/commands string (logged like the spec's unit test shows)."""
+        with self._lock:
+            if self._closed:
+                return False
+            rospy.loginfo("Publishing on %s: %s", self.config["gui_commands_topic"], command)
+            self.publisher.publish(String(data=command))
+        return True
+
+    def close(self):
+        """Unregister everything; later callbacks and publishes are ignored."""
+        with self._lock:
+            if self._closed:
+                return
+            self._closed = True
+        for sub in self._subs:
+            sub.unregister()
+        self.publisher.unregister()

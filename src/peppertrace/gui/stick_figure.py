@@ -1,0 +1,102 @@
+"""Pepper's arms as a stick figure, front and side, so a user without the robot sees the pose."""
+import numpy as np
+from PyQt5.QtCore import QPointF, QRectF, QSize, Qt
+from PyQt5.QtGui import QColor, QPainter, QPen
+from PyQt5.QtWidgets import QSizePolicy, QWidget
+
+CHAIN = ("Shoulder", "Elbow", "Wrist", "Hand")
+ARM_COLOURS = {"L": QColor("#36c5f0"), "R": QColor("#ff9f1c")}
+# Body outline in the torso frame (x forward, y left, z up), metres; Pepper-like proportions.
+_NECK = np.array([0.0, 0.0, 0.12])
+_HEAD = np.array([0.0, 0.0, 0.24])
+_HIP = np.array([0.0, 0.0, -0.32])
+_VIEW_HALF = 0.62  # metres shown either side of the torso origin
+
+
+def figure_positions(angles):
+    """Joint positions from an angle dict through the core's forward kinematics.
+
+    None when `peppertrace.core.pepper.forward_kinematics` is not available (it is merged
+    separately); the widget then says so instead of drawing a guess.
+    """
+    try:
+        from peppertrace.core.pepper import forward_kinematics
+    except ImportError:
+        return None
+    return forward_kinematics(angles)
+
+
+class StickFigure(QWidget):
+    """Draws a positions dict {"LShoulder": xyz, ...}: front view (y, z) and side view (x, z)."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.positions = None
+        self.message = "waiting for /peppertrace/joint_angles"
+        self.setMinimumSize(200, 110)
+        self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
+
+    def sizeHint(self):
+        return QSize(480, 240)
+
+    def set_positions(self, positions):
+        self.positions = {k: np.asarray(v, dtype=float) for k, v in positions.items()}
+        self.update()
+
+    def set_message(self, text):
+        self.positions = None
+        self.message = text
+        self.update()
+
+    def paintEvent(self, event):
+        p = QPainter(self)
+        p.setRenderHint(QPainter.Antialiasing)
+        p.fillRect(self.rect(), QColor("#101010"))
+        w, h = self.width(), self.height()
+        panes = (("front", QRectF(0, 0, w / 2, h), lambda v: (v[1], v[2])),
+                 ("side (from its right)", QRectF(w / 2, 0, w / 2, h), lambda v: (v[0], v[2])))
+        for title, rect, project in panes:
+            p.setPen(QColor("#8a8a8a"))
+            p.drawText(rect.adjusted(6, 4, -4, -4), Qt.AlignTop | Qt.AlignLeft, title)
+            if self.positions is None:
+                continue
+            self._draw_view(p, rect, project, side=title != "front")
+        if self.positions is None:
+            p.setPen(QColor("#8a8a8a"))
+            p.drawText(self.rect(), Qt.AlignCenter | Qt.TextWordWrap, self.message)
+        p.setPen(QColor("#303030"))
+        p.drawLine(QPointF(w / 2, 8), QPointF(w / 2, h - 8))
+
+    def _draw_view(self, p, rect, project, side):
+        scale = min(rect.width(), rect.height()) / (2 * _VIEW_HALF)
+        cx, cy = rect.center().x(), rect.center().y() + 0.06 * scale
+
+        def pt(v):
+            a, b = project(v)
+            # Front view: the robot faces the viewer, so its left (+y) is on screen right.
+            return QPointF(cx + a * scale, cy - b * scale)
+
+        body = QPen(QColor("#bbbbbb"), max(2.0, scale * 0.012))
+        p.setPen(body)
+        left, right = self.positions.get("LShoulder"), self.positions.get("RShoulder")
+        p.drawLine(pt(_HIP), pt(_NECK))
+        if left is not None and right is not None:
+            p.drawLine(pt(left), pt(right))
+        p.setBrush(Qt.NoBrush)
+        r = 0.07 * scale
+        p.drawEllipse(pt(_HEAD), r, r)
+        # Seen from its right, the left arm is behind: draw it first and dimmer.
+        for arm in ("L", "R"):
+            colour = QColor(ARM_COLOURS[arm])
+            if side and arm == "L":
+                colour.setAlpha(120)
+            pen = QPen(colour, max(3.0, scale * 0.02), Qt.SolidLine, Qt.RoundCap)
+            p.setPen(pen)
+            pts = [self.positions.get(arm + j) for j in CHAIN]
+            pts = [pt(v) for v in pts if v is not None and np.all(np.isfinite(v))]
+            for a, b in zip(pts, pts[1:]):
+                p.drawLine(a, b)
+            p.setBrush(colour)
+            for q in pts:
+                p.drawEllipse(q, 3.0, 3.0)
+            p.setBrush(Qt.NoBrush)

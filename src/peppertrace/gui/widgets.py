@@ -1,0 +1,118 @@
+"""Small widgets: status light, coloured log box, camera feed view."""
+import html
+
+from PyQt5.QtCore import QRectF, QSize, Qt
+from PyQt5.QtGui import QColor, QImage, QPainter, QTextCursor
+from PyQt5.QtWidgets import QHBoxLayout, QLabel, QPlainTextEdit, QSizePolicy, QWidget
+
+from peppertrace.gui import model
+
+LIGHT_COLOURS = {model.OK: "#2ecc40", model.BUSY: "#ffb000", model.OFF: "#5a5a5a",
+                 model.ERROR: "#ff3b30", model.UNKNOWN: "#2a2a2a"}
+
+
+class Lamp(QWidget):
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.colour = model.UNKNOWN
+        self.setFixedSize(16, 16)
+
+    def paintEvent(self, event):
+        p = QPainter(self)
+        p.setRenderHint(QPainter.Antialiasing)
+        p.setPen(QColor("#101010"))
+        p.setBrush(QColor(LIGHT_COLOURS[self.colour]))
+        p.drawEllipse(QRectF(1, 1, 14, 14))
+
+
+class StatusLight(QWidget):
+    """A coloured lamp and its label; the colour names a model.OK/BUSY/OFF/ERROR/UNKNOWN."""
+
+    def __init__(self, label, parent=None):
+        super().__init__(parent)
+        self.lamp = Lamp(self)
+        self.label = QLabel(label, self)
+        lay = QHBoxLayout(self)
+        lay.setContentsMargins(2, 0, 6, 0)
+        lay.setSpacing(5)
+        lay.addWidget(self.lamp)
+        lay.addWidget(self.label)
+        self.set_colour(model.UNKNOWN)
+
+    @property
+    def colour(self):
+        return self.lamp.colour
+
+    def set_colour(self, colour):
+        self.lamp.colour = colour
+        self.setToolTip(f"{self.label.text()}: {colour}")
+        self.lamp.update()
+
+
+class LogView(QPlainTextEdit):
+    """Read-only log box: lines coloured by level, bounded, sticks to the bottom."""
+
+    def __init__(self, max_lines, parent=None):
+        super().__init__(parent)
+        self.setReadOnly(True)
+        self.setMaximumBlockCount(max_lines)
+        self.setLineWrapMode(QPlainTextEdit.WidgetWidth)
+        self.setStyleSheet("QPlainTextEdit { background: #161616; "
+                           "font-family: monospace; font-size: 9pt; }")
+
+    def append_line(self, line):
+        bar = self.verticalScrollBar()
+        at_bottom = bar.value() >= bar.maximum() - 2
+        level = model.log_level(line)
+        colour = model.LOG_COLOURS.get(level, model.LOG_COLOURS["INFO"])
+        weight = "bold" if level == "ERROR" else "normal"
+        self.appendHtml(f'<span style="color:{colour}; font-weight:{weight}">'
+                        f"{html.escape(line)}</span>")
+        if at_bottom:
+            self.moveCursor(QTextCursor.End)
+            bar.setValue(bar.maximum())
+
+    def lines(self):
+        return self.toPlainText().splitlines()
+
+    def line_colour(self, index):
+        """The text colour of line `index` (tests and screenshots check it)."""
+        block = self.document().findBlockByNumber(index)
+        it = block.begin()
+        return it.fragment().charFormat().foreground().color().name()
+
+
+class FeedView(QWidget):
+    """Shows the newest skeletal-model frame scaled into the widget, aspect ratio kept."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.image = None
+        self.frames_shown = 0
+        self.setMinimumSize(160, 120)
+        self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
+
+    def sizeHint(self):
+        return QSize(480, 360)
+
+    def set_frame(self, bgr):
+        h, w, _ = bgr.shape
+        # copy(): the QImage must own its pixels once the numpy frame goes away.
+        self.image = QImage(bgr.data, w, h, 3 * w, QImage.Format_BGR888).copy()
+        self.frames_shown += 1
+        self.update()
+
+    def paintEvent(self, event):
+        p = QPainter(self)
+        p.fillRect(self.rect(), QColor("#101010"))
+        if self.image is None:
+            p.setPen(QColor("#8a8a8a"))
+            p.drawText(self.rect(), Qt.AlignCenter | Qt.TextWordWrap,
+                       "No skeletal model feed yet\n(shown while demonstrating "
+                       "with a person in view)")
+            return
+        size = self.image.size().scaled(self.size(), Qt.KeepAspectRatio)
+        x = (self.width() - size.width()) // 2
+        y = (self.height() - size.height()) // 2
+        p.setRenderHint(QPainter.SmoothPixmapTransform)
+        p.drawImage(QRectF(x, y, size.width(), size.height()), self.image)
