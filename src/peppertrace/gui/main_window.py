@@ -191,8 +191,9 @@ class MainWindow(QMainWindow):
             radio = QRadioButton(name.replace("_", " "))
             shortcut = self.shortcuts.get(f"filter_{i + 1}", "")
             if shortcut:
-                radio.setShortcut(QKeySequence(shortcut))
+                # setText() resets a button's shortcut to the text's mnemonic: text first.
                 radio.setText(f"{radio.text()}  ({shortcut})")
+                radio.setShortcut(QKeySequence(shortcut))
             radio.setObjectName(f"filter_{name}")
             radio.setChecked(name == c["default_filter"])
             radio.clicked.connect(lambda _=False, n=name: self.send(f"FILTER,{n}"))
@@ -258,8 +259,8 @@ class MainWindow(QMainWindow):
                  "DELETE_DEMO")):
             shortcut = self.shortcuts.get(key, "")
             if shortcut:
-                button.setShortcut(QKeySequence(shortcut))
                 button.setText(f"{button.text()}  ({shortcut})")
+                button.setShortcut(QKeySequence(shortcut))
             button.setObjectName(key)
             extra = None if command == "LIST_DEMOS" else self._need_selection
             self._gated.append((button, command, text, extra))

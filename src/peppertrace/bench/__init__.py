@@ -1,0 +1,1 @@
+"""Benchmarks: each module has bench_* functions returning (name, value, unit, target) rows."""
