@@ -223,8 +223,11 @@ class MainWindow(QMainWindow):
         scroll = QScrollArea()
         scroll.setWidget(controls)
         scroll.setWidgetResizable(True)
-        scroll.setMinimumWidth(300)
         scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        # Never narrower than the controls need: the scroll area only scrolls vertically.
+        left_w = (controls.minimumSizeHint().width()
+                  + scroll.verticalScrollBar().sizeHint().width() + 6)
+        scroll.setMinimumWidth(left_w)
 
         # Middle: camera feed, stick figure, log box.
         self.feed = FeedView()
@@ -271,6 +274,8 @@ class MainWindow(QMainWindow):
         right.addWidget(library_box)
         right.setStretchFactor(0, 3)
         right.setStretchFactor(1, 1)
+        h = self.height()
+        right.setSizes([int(h * 0.68), int(h * 0.32)])
 
         main = QSplitter(Qt.Horizontal)
         main.addWidget(scroll)
@@ -280,8 +285,8 @@ class MainWindow(QMainWindow):
         main.setStretchFactor(1, 2)
         main.setStretchFactor(2, 3)
         main.setChildrenCollapsible(False)
-        w = self.width()
-        main.setSizes([330, int((w - 330) * 0.4), int((w - 330) * 0.6)])
+        rest = self.width() - left_w
+        main.setSizes([left_w, int(rest * 0.4), int(rest * 0.6)])
         self.setCentralWidget(main)
         self.statusBar().showMessage("Waiting for the recorder's state on "
                                      f"{self.config['state_topic']}")

@@ -43,8 +43,13 @@ class JointPlots(pg.GraphicsLayoutWidget):
             plot.setXRange(-self.window_s, 0, padding=0)
             cmd = plot.plot(pen=COMMANDED_PEN, connect="finite")
             meas = plot.plot(pen=MEASURED_PEN, connect="finite")
+            for curve in (cmd, meas):
+                # pyqtgraph 0.13.1 draws thick lines as segments and fails on an all-NaN
+                # curve (drawLines() with no arguments): draw paths instead.
+                curve.curve.setSegmentedLineMode("off")
             if i == 0:
-                legend = plot.addLegend(offset=(4, 2), labelTextSize="7pt")
+                legend = plot.addLegend(offset=(4, 2), labelTextSize="7pt",
+                                        brush=pg.mkBrush(16, 16, 16, 200))
                 legend.addItem(cmd, "commanded")
                 legend.addItem(meas, "measured")
             self.plots.append(plot)

@@ -10,7 +10,7 @@ ARM_COLOURS = {"L": QColor("#36c5f0"), "R": QColor("#ff9f1c")}
 _NECK = np.array([0.0, 0.0, 0.12])
 _HEAD = np.array([0.0, 0.0, 0.24])
 _HIP = np.array([0.0, 0.0, -0.32])
-_VIEW_HALF = 0.62  # metres shown either side of the torso origin
+_VIEW_HALF = 0.48  # metres shown either side of the torso origin
 
 
 def figure_positions(angles):
