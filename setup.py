@@ -11,6 +11,7 @@ setup(
         "peppertrace.core.statechart",
         "peppertrace.ros",
         "peppertrace.gui",
+        "peppertrace.bench",
     ],
     package_dir={"": "src"},
     entry_points={"console_scripts": ["peppertrace = peppertrace.cli:main"]},

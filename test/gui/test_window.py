@@ -336,3 +336,19 @@ def test_close_stops_ros_side(window, commands, qtbot):
     count = w.redraw_count
     qtbot.wait(200)
     assert w.redraw_count == count
+
+
+def test_layout_survives_resizing(window, qtbot):
+    w = window
+    parts = [w.connect_button, w.start_record_button, w.browse_button, w.feed, w.stick,
+             w.log_view, w.plots, w.library.table, w.clear_button]
+    for size in ((1000, 650), (2400, 1400), (1600, 980)):
+        w.resize(*size)
+        qtbot.wait(100)
+        assert w.width() >= min(size[0], w.minimumSizeHint().width())
+        for part in parts:
+            assert part.isVisible() and part.width() > 20 and part.height() > 10, \
+                (size, part.objectName() or type(part).__name__)
+        # The controls are never cut off on the right: the scroll area is wide enough.
+        controls = w.connect_button.parentWidget().parentWidget()
+        assert controls.width() >= controls.minimumSizeHint().width()

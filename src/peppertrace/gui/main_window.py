@@ -275,7 +275,7 @@ class MainWindow(QMainWindow):
         right.setStretchFactor(0, 3)
         right.setStretchFactor(1, 1)
         h = self.height()
-        right.setSizes([int(h * 0.68), int(h * 0.32)])
+        right.setSizes([int(h * 0.72), int(h * 0.28)])
 
         main = QSplitter(Qt.Horizontal)
         main.addWidget(scroll)

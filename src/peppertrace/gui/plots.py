@@ -1,13 +1,22 @@
 """Live joint plots: commanded vs measured angle per joint, limits as shaded bands."""
+import os
+
 import numpy as np
-import pyqtgraph as pg
+import PyQt5.QtCore  # noqa: F401  (pyqtgraph binds to the Qt already imported)
+
+# PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
+os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
+import pyqtgraph as pg  # noqa: E402
 
 from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
 from peppertrace.gui.buffers import at_limit
 
-COMMANDED_PEN = pg.mkPen("#36c5f0", width=2)
-MEASURED_PEN = pg.mkPen("#ff9f1c", width=1.5)
-BAND_BRUSH = pg.mkBrush(255, 60, 60, 55)
+# One-pixel cosmetic pens: a thicker line is stroked as a polygon, which more than doubles
+# the GUI's CPU use at 30 redraws a second (bench_gui).
+COMMANDED_PEN = pg.mkPen("#36c5f0", width=1)
+MEASURED_PEN = pg.mkPen("#ff9f1c", width=1)
+# Opaque colours: translucent fills cost a blend over the whole plot at every redraw.
+BAND_BRUSH = pg.mkBrush("#3b1f1f")
 NORMAL_BG = pg.mkColor("#181818")
 ALERT_BG = pg.mkColor("#4a1414")
 _PAD = 0.3  # rad shown beyond each limit, shaded, so a value at a limit is visible
@@ -62,7 +71,6 @@ class JointPlots(pg.GraphicsLayoutWidget):
         plot.setMouseEnabled(x=False, y=False)
         plot.hideButtons()
         plot.getViewBox().setBackgroundColor(NORMAL_BG)
-        plot.showGrid(x=True, y=True, alpha=0.15)
         for name in ("left", "bottom"):
             plot.getAxis(name).setStyle(tickFont=pg.QtGui.QFont("Sans", 7))
         plot.getAxis("left").setWidth(34)
