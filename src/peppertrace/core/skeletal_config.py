@@ -1,0 +1,121 @@
+"""Configuration schema of the skeletal model node (config/skeletal_model.yaml).
+
+The first nine keys are the specification's table 1; the rest are this implementation's.
+``image_width``/``image_height`` are integers here (the specification's table says
+"String" for what is a pixel count) and say which resolution ``camera_intrinsics`` belong
+to: frames of another size get the intrinsics scaled. CameraInfo, when published, wins.
+"""
+import os
+
+from .config import (REQUIRED, ConfigError, check_config, load_config, non_negative, one_of,
+                     positive, ros_name)
+from .depth import intrinsics_from_matrix
+
+MODELS = ("lite", "full", "heavy")
+
+
+def _intrinsics_check(value):
+    try:
+        intrinsics_from_matrix(value)
+    except ValueError as exc:
+        return str(exc)
+    return None
+
+
+def _threads_check(value):
+    if value is None:
+        return None
+    if value < 1:
+        return "must be at least 1, or null for every core this process may use"
+    return None
+
+
+# A RealSense D435's colour camera at 1280x720 (typical factory calibration); run
+# `peppertrace camera intrinsics` to write the connected camera's own values.
+DEFAULT_INTRINSICS = [[910.0, 0.0, 640.0], [0.0, 910.0, 360.0], [0.0, 0.0, 1.0]]
+
+SCHEMA = {
+    # --- specification, table 1
+    "camera_intrinsics": (list, DEFAULT_INTRINSICS,
+                          "3x3 matrix [[fx,0,cx],[0,fy,cy],[0,0,1]] of the colour camera, pixels; "
+                          "fallback when no CameraInfo is published", _intrinsics_check),
+    "image_width": (int, 1280, "width of the colour and depth images camera_intrinsics are for",
+                    positive),
+    "image_height": (int, 720, "height of the colour and depth images camera_intrinsics are for",
+                     positive),
+    "color_image_topic": (str, "/camera/color/image_raw", "colour image topic", ros_name),
+    "depth_image_topic": (str, "/camera/aligned_depth_to_color/image_raw",
+                          "depth image aligned to colour (16UC1 mm or 32FC1 m)", ros_name),
+    "left_arm_command_topic": (str, "/pepper_dcm/LeftArm_controller/command",
+                               "left arm trajectory_msgs/JointTrajectory", ros_name),
+    "right_arm_command_topic": (str, "/pepper_dcm/RightArm_controller/command",
+                                "right arm trajectory_msgs/JointTrajectory", ros_name),
+    "gui_commands_topic": (str, "/gui/commands", "user commands (FILTER,<name>)", ros_name),
+    "skeletal_model_feed_topic": (str, "/mediapipe/image_feed",
+                                  "camera image with the skeleton drawn (bgr8)", ros_name),
+    # --- this implementation
+    "camera_info_topic": (str, "/camera/color/camera_info",
+                          "colour CameraInfo; its K wins over camera_intrinsics", ros_name),
+    "joint_angles_topic": (str, "/peppertrace/joint_angles",
+                           "the ten commanded angles as sensor_msgs/JointState", ros_name),
+    "events_topic": (str, "/peppertrace/skeletal_model/events",
+                     "person_found/person_lost/camera_lost/camera_ok (std_msgs/String)", ros_name),
+    "system_logs_topic": (str, "/gui/system_logs", "'[LEVEL] [Skeletal Model] text' for the GUI",
+                          ros_name),
+    "enable_service": (str, "/skeletal_model/enable", "std_srvs/SetBool that turns inference on/off",
+                       ros_name),
+    "start_enabled": (bool, False, "run inference from start (no statechart to enable it)"),
+    "sync_slop": (float, 0.05, "seconds a colour and a depth stamp may differ to pair", positive),
+    "model": (str, "full", "MediaPipe pose landmark model: lite, full or heavy", one_of(*MODELS)),
+    "inference_threads": ((int, type(None)), None,
+                          "XNNPACK inference threads; null = every core this process may use",
+                          _threads_check),
+    "min_detection_confidence": (float, 0.5, "MediaPipe person detection threshold",
+                                 lambda v: None if 0 <= v <= 1 else "must be in [0, 1]"),
+    "min_tracking_confidence": (float, 0.5, "MediaPipe tracking threshold",
+                                lambda v: None if 0 <= v <= 1 else "must be in [0, 1]"),
+    "min_visibility": (float, 0.5, "landmarks less visible than this count as missing",
+                       lambda v: None if 0 <= v <= 1 else "must be in [0, 1]"),
+    "depth_window": (int, 5, "side in pixels of the window whose median depth a landmark takes",
+                     positive),
+    "min_depth_m": (float, 0.2, "nearer depths are invalid", non_negative),
+    "max_depth_m": (float, 6.0, "farther depths are invalid", positive),
+    "depth_wait_s": (float, 1.0, "without depth for this long, use MediaPipe world landmarks",
+                     positive),
+    "filter": (str, "mean", "filter on the ten angles (FILTER,<name> changes it at run time)"),
+    "filter_params": (dict, {}, "parameters of the filters, passed to the filter registry"),
+    "speed_fraction": (float, 0.5, "fraction of Pepper's joint speed limits commands may use",
+                       lambda v: None if 0 < v <= 1 else "must be in (0, 1]"),
+    "feed_rate_hz": (float, 15.0, "rate of the skeleton image feed", positive),
+    "camera_timeout_s": (float, 1.0, "frames missing this long report camera_lost", positive),
+    "command_time_s": (float, 0.0,
+                       "time_from_start of each arm command; 0 = one frame period", non_negative),
+}
+
+
+def resolve_threads(value):
+    """The XNNPACK thread count: the configured one, never above the usable cores."""
+    usable = len(os.sched_getaffinity(0))
+    if value is None:
+        return usable
+    return max(1, min(int(value), usable))
+
+
+def load(path):
+    cfg = load_config(path, SCHEMA)
+    return _finish(cfg, path)
+
+
+def from_dict(data, source="<skeletal model config>"):
+    return _finish(check_config(data, SCHEMA, source), source)
+
+
+def _finish(cfg, source):
+    if cfg["min_depth_m"] >= cfg["max_depth_m"]:
+        raise ConfigError(f"{source}: min_depth_m ({cfg['min_depth_m']}) must be below "
+                          f"max_depth_m ({cfg['max_depth_m']})")
+    return cfg
+
+
+__all__ = ["SCHEMA", "MODELS", "DEFAULT_INTRINSICS", "load", "from_dict", "resolve_threads",
+           "REQUIRED"]
