@@ -21,6 +21,7 @@ joint_angles_topic: /peppertrace/joint_angles
 events_topic: /peppertrace/skeletal_model/events
 system_logs_topic: /gui/system_logs
 enable_service: /skeletal_model/enable
+status_topic: /skeletal_model/status
 start_enabled: false          # the statechart's Demonstrating state enables it
 sync_slop: 0.05               # s between a colour and a depth stamp of one pair
 model: full                   # lite, full or heavy

@@ -64,6 +64,8 @@ SCHEMA = {
                           ros_name),
     "enable_service": (str, "/skeletal_model/enable", "std_srvs/SetBool that turns inference on/off",
                        ros_name),
+    "status_topic": (str, "/skeletal_model/status",
+                     "latched JSON counters (frames, processed, dropped, tracked...), 1 Hz", ros_name),
     "start_enabled": (bool, False, "run inference from start (no statechart to enable it)"),
     "sync_slop": (float, 0.05, "seconds a colour and a depth stamp may differ to pair", positive),
     "model": (str, "full", "MediaPipe pose landmark model: lite, full or heavy", one_of(*MODELS)),

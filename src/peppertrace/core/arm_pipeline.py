@@ -1,0 +1,90 @@
+"""Landmarks -> commanded arm angles: retargeting, then the filter, then the safety stage.
+
+One object per stream of frames (the node, the offline command, the benchmark all use it),
+so that filter state and the safety stage's last command belong to that stream. The filter
+is designed from the stream's real frame rate (a filter designed for another rate cuts at
+the wrong frequency), so it is built at the first frame, from ``rate_hz``.
+"""
+from collections import namedtuple
+
+import numpy as np
+
+StepResult = namedtuple("StepResult", "angles filtered command report")
+StepResult.__doc__ = """What one frame gave.
+
+angles: the ten retargeted angles (ARM_JOINTS order) or None when a needed landmark is
+missing; filtered: after the filter (None likewise); command: after the safety stage, the
+vector to publish, or None when nothing may be published; report: the safety report.
+"""
+
+
+def report_field(report, name, default=None):
+    """A safety report's field, whether the report is an object or a mapping."""
+    if report is None:
+        return default
+    if isinstance(report, dict):
+        return report.get(name, default)
+    return getattr(report, name, default)
+
+
+class ArmPipeline:
+    """retarget -> filter -> safety for one stream of frames."""
+
+    def __init__(self, filter_name="mean", rate_hz=15.0, filter_params=None, speed_fraction=0.5):
+        from . import filters
+        self._filters = filters
+        names = list(filters.filter_names())
+        if filter_name not in names:
+            raise ValueError(f"unknown filter {filter_name!r}: valid filters are {', '.join(names)}")
+        self.filter_name = filter_name
+        self.rate_hz = float(rate_hz)
+        self.filter_params = dict(filter_params or {})
+        self.speed_fraction = speed_fraction
+        self.counts = {"frames": 0, "tracked": 0, "clamped": 0, "speed_limited": 0, "refused": 0}
+        self.reset()
+
+    def filter_names(self):
+        return list(self._filters.filter_names())
+
+    def reset(self, rate_hz=None):
+        """Forget the past (a new demonstration): fresh filter window and safety state."""
+        from .safety import SafetyStage
+        if rate_hz:
+            self.rate_hz = float(rate_hz)
+        self.filter = self._filters.SwitchableFilter(self.filter_name, self.rate_hz,
+                                                     self.filter_params)
+        self.safety = SafetyStage(speed_fraction=self.speed_fraction)
+        self._previous = None
+
+    def set_filter(self, name):
+        """Switch filter; ValueError (listing the valid names) for an unknown one."""
+        self.filter.set_filter(name)
+        self.filter_name = name
+
+    def step(self, points, t):
+        """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s)."""
+        from .retargeting import landmarks_to_vector
+        self.counts["frames"] += 1
+        if points is None:
+            return StepResult(None, None, None, None)
+        angles = landmarks_to_vector(points, self._previous)
+        if angles is None:
+            return StepResult(None, None, None, None)
+        angles = np.asarray(angles, dtype=float)
+        self._previous = angles
+        filtered = np.asarray(self.filter(angles, t), dtype=float)
+        command, report = self.safety.apply(filtered, t)
+        if report_field(report, "clamped"):
+            self.counts["clamped"] += 1
+        if report_field(report, "speed_limited"):
+            self.counts["speed_limited"] += 1
+        if report_field(report, "refused", False) or command is None:
+            self.counts["refused"] += 1
+            return StepResult(angles, filtered, None, report)
+        command = np.asarray(command, dtype=float)
+        if not np.all(np.isfinite(command)):
+            # The safety stage's job, but nothing non-finite may ever reach a robot topic.
+            self.counts["refused"] += 1
+            return StepResult(angles, filtered, None, report)
+        self.counts["tracked"] += 1
+        return StepResult(angles, filtered, command, report)

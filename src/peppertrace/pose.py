@@ -1,0 +1,169 @@
+"""MediaPipe Pose (legacy solutions API of mediapipe 0.10.21) with a thread count, and drawing.
+
+MediaPipe runs its TFLite inference on one XNNPACK thread unless told otherwise, and neither
+of its Python APIs takes a thread count. The legacy solution builds its graph config in
+``SolutionBase.__init__`` and hands it to ``_modify_calculator_options`` before starting the
+graph; ``_Pose`` extends that hook to set ``delegate.xnnpack.num_threads`` on every
+InferenceCalculator (pose detection and landmarks). The landmarks are bit-identical to the
+single-threaded ones; only the time changes. We never ask for more threads than the cores
+this process may run on: oversubscribing a core made the heavy model 30x slower.
+
+Colour conversion uses ``cv2.cvtColor``: a reversed view (``bgr[..., ::-1]``) is accepted
+by MediaPipe but costs a hidden ~9 ms copy a frame at 1280x720.
+"""
+import os
+from collections import namedtuple
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+MODEL_COMPLEXITY = {"lite": 0, "full": 1, "heavy": 2}
+_MODEL_FILES = {"lite": "pose_landmark_lite.tflite", "full": "pose_landmark_full.tflite",
+                "heavy": "pose_landmark_heavy.tflite"}
+
+PoseResult = namedtuple("PoseResult", "pixels visibility world width height")
+PoseResult.__doc__ = """One person's landmarks in one frame.
+
+pixels: (33, 2) float image coordinates (x right, y down; may fall outside the image);
+visibility: (33,) in [0, 1]; world: (33, 3) MediaPipe world landmarks in metres (origin
+between the hips, x right, y down, z away from the camera: the camera optical frame's axes);
+width, height: the image size.
+"""
+
+
+def _model_dir():
+    import mediapipe
+    return Path(mediapipe.__file__).parent / "modules" / "pose_landmark"
+
+
+def available_models():
+    """Model names whose landmark files are installed (``make setup`` adds lite and heavy)."""
+    return [name for name, f in _MODEL_FILES.items() if (_model_dir() / f).exists()]
+
+
+def usable_cores():
+    return len(os.sched_getaffinity(0))
+
+
+def _make_pose_class():
+    import mediapipe as mp
+    from mediapipe.calculators.tensor import inference_calculator_pb2
+
+    class _Pose(mp.solutions.pose.Pose):
+        """mp.solutions.pose.Pose whose inference calculators use ``num_threads`` threads."""
+
+        def __init__(self, num_threads, **kwargs):
+            self._num_threads = num_threads
+            self.inference_nodes = []
+            super().__init__(**kwargs)
+
+        def _modify_calculator_options(self, config, calculator_params):
+            super()._modify_calculator_options(config, calculator_params)
+            ext = inference_calculator_pb2.InferenceCalculatorOptions.ext
+            for node in config.node:
+                if node.calculator.startswith("InferenceCalculator"):
+                    opts = node.options.Extensions[ext]
+                    opts.delegate.xnnpack.num_threads = self._num_threads
+                    self.inference_nodes.append(node.name)
+
+    return _Pose
+
+
+class PoseEstimator:
+    """One person's pose per frame, tracking between frames (video mode).
+
+    ``model``: lite, full or heavy; ``threads``: XNNPACK threads (None = every usable core,
+    capped at the usable cores). Raises ValueError for an unknown or uninstalled model.
+    """
+
+    def __init__(self, model="full", threads=None, static_image_mode=False,
+                 min_detection_confidence=0.5, min_tracking_confidence=0.5):
+        if model not in MODEL_COMPLEXITY:
+            raise ValueError(f"unknown MediaPipe model {model!r}: use one of "
+                             f"{', '.join(MODEL_COMPLEXITY)}")
+        if not (_model_dir() / _MODEL_FILES[model]).exists():
+            raise ValueError(f"MediaPipe model {model!r} is not installed "
+                             f"({_model_dir() / _MODEL_FILES[model]} missing): run 'make setup' "
+                             f"(it needs npm), or use model 'full'")
+        usable = usable_cores()
+        self.threads = usable if threads is None else max(1, min(int(threads), usable))
+        self.model = model
+        self._pose = _make_pose_class()(
+            self.threads, static_image_mode=static_image_mode,
+            model_complexity=MODEL_COMPLEXITY[model], smooth_landmarks=True,
+            enable_segmentation=False, min_detection_confidence=min_detection_confidence,
+            min_tracking_confidence=min_tracking_confidence)
+        if not self._pose.inference_nodes:
+            raise RuntimeError("no InferenceCalculator in MediaPipe's pose graph: this wrapper "
+                               "needs mediapipe 0.10.21 (requirements.txt)")
+
+    def process(self, bgr):
+        """Landmarks of the person in a BGR uint8 image, or None when nobody is found."""
+        if bgr.dtype != np.uint8 or bgr.ndim != 3 or bgr.shape[2] != 3:
+            raise ValueError(f"expected a BGR uint8 image (H, W, 3), got {bgr.dtype} {bgr.shape}")
+        rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+        res = self._pose.process(rgb)
+        if res.pose_landmarks is None:
+            return None
+        h, w = bgr.shape[:2]
+        lm = res.pose_landmarks.landmark
+        arr = np.array([(p.x, p.y, p.visibility) for p in lm], dtype=float)
+        pixels = arr[:, :2] * (w, h)
+        world = None
+        if res.pose_world_landmarks is not None:
+            world = np.array([(p.x, p.y, p.z) for p in res.pose_world_landmarks.landmark],
+                             dtype=float)
+        return PoseResult(pixels, arr[:, 2], world, w, h)
+
+    def close(self):
+        if self._pose is not None:
+            self._pose.close()
+            self._pose = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _connections():
+    import mediapipe as mp
+    return sorted(tuple(c) for c in mp.solutions.pose.POSE_CONNECTIONS)
+
+
+_CONNECTIONS = None
+# Landmarks the arm retargeting needs: shoulders, elbows, wrists, hips.
+ARM_LANDMARKS = (11, 12, 13, 14, 15, 16, 23, 24)
+
+
+def draw_skeleton(bgr, result, min_visibility=0.5, tracked=True, text=None):
+    """A copy of the frame with the skeleton drawn; arm landmarks stand out.
+
+    ``tracked`` False draws the skeleton grey (landmarks seen, but not all arm joints).
+    """
+    global _CONNECTIONS
+    out = bgr.copy()
+    if result is not None:
+        if _CONNECTIONS is None:
+            _CONNECTIONS = _connections()
+        scale = max(1, round(out.shape[1] / 640))
+        pts = result.pixels
+        vis = result.visibility >= min_visibility
+        line = (0, 220, 0) if tracked else (160, 160, 160)
+        for a, b in _CONNECTIONS:
+            if vis[a] and vis[b]:
+                cv2.line(out, _pt(pts[a]), _pt(pts[b]), line, 2 * scale, cv2.LINE_AA)
+        for i, p in enumerate(pts):
+            if vis[i] and np.all(np.isfinite(p)):
+                colour = (0, 0, 255) if i in ARM_LANDMARKS else (255, 200, 0)
+                cv2.circle(out, _pt(p), 3 * scale, colour, -1, cv2.LINE_AA)
+    if text:
+        cv2.putText(out, text, (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (0, 255, 255), 2,
+                    cv2.LINE_AA)
+    return out
+
+
+def _pt(p):
+    return int(round(float(p[0]))), int(round(float(p[1])))

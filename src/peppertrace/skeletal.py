@@ -1,0 +1,94 @@
+"""One frame in, one arm command out: the skeletal model's pipeline without ROS.
+
+MediaPipe -> 3D landmarks (aligned depth and intrinsics: "depth" mode; MediaPipe's own
+world landmarks when there is no depth: "world" mode) -> retargeting -> filter -> safety.
+The ROS node, the offline command and the benchmark all run this same function, so what the
+benchmark times and what the offline command writes is what the robot gets.
+"""
+from collections import namedtuple
+
+import numpy as np
+
+from .core.arm_pipeline import ArmPipeline
+from .core.depth import depth_problem, lift_landmarks
+from .pose import ARM_LANDMARKS, PoseEstimator
+
+FrameResult = namedtuple("FrameResult", "pose points mode step problem")
+FrameResult.__doc__ = """pose: PoseResult or None (nobody); points: (33, 3) or None; mode:
+'depth' or 'world'; step: core.arm_pipeline.StepResult; problem: why this frame's depth was
+unusable (text, or None). ``FrameResult.command`` is the vector to publish or None."""
+FrameResult.command = property(lambda self: self.step.command)
+FrameResult.tracked = property(lambda self: self.step.command is not None)
+
+
+class SkeletalPipeline:
+    """MediaPipe + lifting + ArmPipeline, configured by a checked skeletal config dict."""
+
+    def __init__(self, cfg, estimator=None):
+        self.cfg = cfg
+        self.estimator = estimator or PoseEstimator(
+            cfg["model"], cfg["inference_threads"],
+            min_detection_confidence=cfg["min_detection_confidence"],
+            min_tracking_confidence=cfg["min_tracking_confidence"])
+        self.filter_name = cfg["filter"]
+        self.arms = None
+        self.rate_hz = None
+        # Check the filter name now, not at the first person in front of the camera.
+        self._probe()
+
+    def _new_arms(self, rate_hz):
+        self.arms = ArmPipeline(self.filter_name, rate_hz, self.cfg["filter_params"],
+                                self.cfg["speed_fraction"])
+        return self.arms
+
+    def reset(self, rate_hz=None):
+        """A new stream: the filter is rebuilt for ``rate_hz`` at the next frame."""
+        self.rate_hz = rate_hz
+        self.arms = None
+
+    def filter_names(self):
+        return (self.arms or self._probe()).filter_names()
+
+    def _probe(self):
+        return ArmPipeline(self.filter_name, 15.0, self.cfg["filter_params"],
+                           self.cfg["speed_fraction"])
+
+    def set_filter(self, name):
+        """Switch the filter at run time; ValueError naming the valid ones."""
+        probe = self.arms or self._probe()
+        probe.set_filter(name)
+        self.filter_name = name
+
+    @property
+    def counts(self):
+        return dict(self.arms.counts) if self.arms else {
+            "frames": 0, "tracked": 0, "clamped": 0, "speed_limited": 0, "refused": 0}
+
+    def process(self, bgr, t, depth=None, depth_scale=None, intrinsics=None):
+        """Run one frame taken at time ``t`` (s). ``depth`` None selects world mode."""
+        arms = self.arms or self._new_arms(self.rate_hz or 15.0)
+        mode = "world" if depth is None else "depth"
+        problem = None
+        if depth is not None:
+            if depth.ndim != 2 or depth.shape[:2] != bgr.shape[:2]:
+                problem = depth_problem(depth, bgr.shape)
+        pose = None if problem else self.estimator.process(bgr)
+        points = None
+        if pose is not None:
+            if depth is None:
+                points = pose.world.copy() if pose.world is not None else None
+                if points is not None:
+                    points[~(pose.visibility >= self.cfg["min_visibility"])] = np.nan
+            else:
+                points = lift_landmarks(pose.pixels, pose.visibility, depth, intrinsics,
+                                        depth_scale, self.cfg["depth_window"],
+                                        self.cfg["min_depth_m"], self.cfg["max_depth_m"],
+                                        self.cfg["min_visibility"])
+                if not np.any(np.isfinite(points[list(ARM_LANDMARKS), 2])):
+                    # Only then is the whole-image check worth its time.
+                    problem = depth_problem(depth, bgr.shape)
+        step = arms.step(points, t)
+        return FrameResult(pose, points, mode, step, problem)
+
+    def close(self):
+        self.estimator.close()
