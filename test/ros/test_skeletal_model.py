@@ -1,0 +1,97 @@
+"""The specification's skeletal model unit test, automated (spec section 7).
+
+`roslaunch peppertrace skeletal_model.launch unit_test:=true` starts the skeletal model and
+the stub camera, which publishes a real photo (opencv-doc's messi5.jpg, a man with his arms
+out) with a made depth image (a constant plane at 2.5 m, 16UC1) five times. Real master,
+real MediaPipe, real topics.
+"""
+import math
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
+
+from peppertrace.core.pepper import JOINT_LIMITS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+
+sys.path.insert(0, str(Path(__file__).parent))
+from skeletal_helpers import Collector, Launch, last_status, wait_for  # noqa: E402
+
+pytestmark = pytest.mark.ros
+LEFT = "/pepper_dcm/LeftArm_controller/command"
+RIGHT = "/pepper_dcm/RightArm_controller/command"
+TOPICS = {LEFT: JointTrajectory, RIGHT: JointTrajectory, "/peppertrace/joint_angles": JointState,
+          "/skeletal_model/status": String, "/peppertrace/skeletal_model/events": String,
+          "/gui/system_logs": String}
+COUNT = 5
+
+
+def run_unit_test(roscore, rospy, tmp_path, *args):
+    col = Collector(rospy, TOPICS)
+    launch = Launch(roscore, "skeletal_model.launch", "unit_test:=true", f"stub_count:={COUNT}",
+                    "stub_period:=0.4", *args, log=tmp_path / "launch.log")
+    try:
+        done = wait_for(lambda: last_status(col).get("processed", 0) >= COUNT
+                        or launch.proc.poll() is not None, 90)
+        wait_for(lambda: False, 1.5)  # let the last messages arrive
+        assert done, f"skeletal model processed {last_status(col)}:\n{launch.output()[-3000:]}"
+        return col, launch.output()
+    finally:
+        launch.stop()
+        col.close()
+
+
+def check_arm(msg, names):
+    assert tuple(msg.joint_names) == names
+    assert len(msg.points) == 1
+    pos = msg.points[0].positions
+    assert len(pos) == 5
+    for name, v in zip(names, pos):
+        lo, hi = JOINT_LIMITS[name]
+        assert math.isfinite(v) and lo <= v <= hi, (name, v)
+    assert msg.points[0].time_from_start.to_sec() > 0
+
+
+def test_photo_of_a_person_gives_both_arm_commands(roscore, rospy_node, tmp_path):
+    col, out = run_unit_test(roscore, rospy_node, tmp_path)
+    left, right = col.get(LEFT), col.get(RIGHT)
+    angles = col.get("/peppertrace/joint_angles")
+    status = last_status(col)
+    assert len(left) == COUNT and len(right) == COUNT, out[-3000:]
+    for m in left:
+        check_arm(m, LEFT_ARM_JOINTS)
+    for m in right:
+        check_arm(m, RIGHT_ARM_JOINTS)
+    assert len(angles) == COUNT
+    # The filter's window (3 frames for the default mean filter) filled, and its output
+    # settled on the repeated photo.
+    assert status["filtered_frames"] >= 3
+    last = np.array([m.points[0].positions for m in left[-2:]])
+    assert np.allclose(last[0], last[1], atol=0.05)
+    # Arms out to the sides: shoulder rolls open outward on both sides.
+    assert left[-1].points[0].positions[1] > 0.2 and right[-1].points[0].positions[1] < -0.2
+    events = [m.data for m in col.get("/peppertrace/skeletal_model/events")]
+    assert events.count("person_found") == 1 and "person_lost" not in events
+    logs = [m.data for m in col.get("/gui/system_logs")]
+    assert any(l.startswith("[INFO] [Skeletal Model] person found") for l in logs)
+    assert status["mode"] == "depth" and status["bad_frames"] == 0
+
+
+def test_photo_without_person_publishes_nothing(roscore, rospy_node, tmp_path):
+    # A real texture without anyone in it: a smooth gradient with noise.
+    rng = np.random.default_rng(1)
+    blank = np.clip(np.linspace(40, 200, 640)[None, :, None] + rng.normal(0, 8, (480, 640, 3)),
+                    0, 255).astype(np.uint8)
+    path = tmp_path / "nobody.png"
+    cv2.imwrite(str(path), blank)
+    col, out = run_unit_test(roscore, rospy_node, tmp_path, f"stub_image:={path}")
+    status = last_status(col)
+    assert status["processed"] >= COUNT
+    assert col.get(LEFT) == [] and col.get(RIGHT) == []
+    assert col.get("/peppertrace/joint_angles") == []
+    events = [m.data for m in col.get("/peppertrace/skeletal_model/events")]
+    assert events.count("person_lost") == 1 and "person_found" not in events
