@@ -74,6 +74,7 @@ class SkeletalModelNode:
         self._last_color_wall = None
         self._first_color_wall = None
         self._last_depth_wall = None
+        self._colors_since_depth = 0
         self._camera_ok = None
         self._person = None
         self._mode = None
@@ -141,14 +142,19 @@ class SkeletalModelNode:
         stamp = msg.header.stamp.to_sec()
         if stamp > 0:
             self._stamps.append(stamp)
+        self._colors_since_depth += 1
         depth_fresh = (self._last_depth_wall is not None
                        and now - self._last_depth_wall < self.cfg["depth_wait_s"])
-        waited = now - self._first_color_wall >= self.cfg["depth_wait_s"]
+        # A source that never sent depth is a plain video after a few frames; one whose depth
+        # stopped gets depth_wait_s to come back before the mode changes.
+        waited = (now - (self._last_depth_wall or self._first_color_wall) >= self.cfg["depth_wait_s"]
+                  or (self._last_depth_wall is None and self._colors_since_depth > 5))
         if not depth_fresh and waited:
             self._offer(("world", msg, None))
 
     def _on_depth(self, msg):
         self._last_depth_wall = time.monotonic()
+        self._colors_since_depth = 0
 
     def _on_pair(self, color, depth):
         self._offer(("depth", color, depth))

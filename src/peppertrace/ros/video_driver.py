@@ -1,0 +1,123 @@
+"""video_driver node: plays a recording on the camera's topics at the recorded rate.
+
+A RealSense recording (.bag, or .db3 from librealsense 2.56+) gives colour, depth aligned to
+colour (16UC1 millimetres) and CameraInfo; a plain video or an image folder gives colour only
+(the skeletal model then switches to MediaPipe's world landmarks by itself). Frames are
+stamped with the time they are published, like a live camera's.
+
+Parameters: ~path (required), ~fps (0: the recorded rate; image folders 15), ~loop (false),
+~max_frames (0: all), ~color_topic, ~depth_topic, ~info_topic, ~frame_id.
+"""
+import sys
+import time
+
+import numpy as np
+import rospy
+from cv_bridge import CvBridge
+from sensor_msgs.msg import CameraInfo, Image
+
+from ..sources import SourceError, open_source
+
+
+def camera_info_msg(intr, width, height, stamp, frame_id):
+    info = CameraInfo()
+    info.header.stamp = stamp
+    info.header.frame_id = frame_id
+    info.width, info.height = width, height
+    info.distortion_model = "plumb_bob"
+    info.D = [0.0] * 5
+    info.K = [intr.fx, 0.0, intr.cx, 0.0, intr.fy, intr.cy, 0.0, 0.0, 1.0]
+    info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    info.P = [intr.fx, 0.0, intr.cx, 0.0, 0.0, intr.fy, intr.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+    return info
+
+
+def depth_in_millimetres(depth, scale):
+    """Raw depth units -> uint16 millimetres (what realsense2_camera publishes)."""
+    if abs(scale - 0.001) < 1e-9:
+        return depth.astype(np.uint16, copy=False)
+    mm = np.rint(depth.astype(np.float32) * (scale * 1000.0))
+    return np.clip(mm, 0, 65535).astype(np.uint16)
+
+
+def play(source, publish, fps=None, stop=lambda: False):
+    """Call publish(frame) for each frame at the source's pace; returns frames played."""
+    period_scale = 1.0 if not fps else source.fps / fps
+    start = time.monotonic()
+    n = 0
+    for frame in source:
+        if stop():
+            break
+        due = start + frame.t * period_scale
+        delay = due - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        publish(frame)
+        n += 1
+    return n
+
+
+def main():
+    rospy.init_node("video_driver")
+    path = rospy.get_param("~path", "")
+    fps = float(rospy.get_param("~fps", 0)) or None
+    loop = bool(rospy.get_param("~loop", False))
+    max_frames = int(rospy.get_param("~max_frames", 0)) or None
+    frame_id = rospy.get_param("~frame_id", "camera_color_optical_frame")
+    if not path:
+        rospy.logfatal("video_driver: no ~path given: pass video:=/path/to/file (a RealSense "
+                       ".bag, a video or a folder of images)")
+        return 1
+    bridge = CvBridge()
+    pub_c = rospy.Publisher(rospy.get_param("~color_topic", "/camera/color/image_raw"), Image,
+                            queue_size=2)
+    pub_d = rospy.Publisher(rospy.get_param("~depth_topic",
+                                            "/camera/aligned_depth_to_color/image_raw"), Image,
+                            queue_size=2)
+    pub_i = rospy.Publisher(rospy.get_param("~info_topic", "/camera/color/camera_info"),
+                            CameraInfo, queue_size=2)
+
+    def publish(frame):
+        stamp = rospy.Time.now()
+        cmsg = bridge.cv2_to_imgmsg(frame.bgr, "bgr8")
+        cmsg.header.stamp, cmsg.header.frame_id = stamp, frame_id
+        if frame.intrinsics is not None:
+            pub_i.publish(camera_info_msg(frame.intrinsics, frame.bgr.shape[1],
+                                          frame.bgr.shape[0], stamp, frame_id))
+        if frame.depth is not None:
+            dmsg = bridge.cv2_to_imgmsg(depth_in_millimetres(frame.depth, frame.depth_scale),
+                                        "16UC1")
+            dmsg.header.stamp, dmsg.header.frame_id = stamp, frame_id
+            pub_d.publish(dmsg)
+        pub_c.publish(cmsg)
+
+    # Give subscribers a moment to connect, so the first frames are not lost.
+    wait_until = time.monotonic() + float(rospy.get_param("~wait_s", 10.0))
+    while (pub_c.get_num_connections() == 0 and time.monotonic() < wait_until
+           and not rospy.is_shutdown()):
+        time.sleep(0.05)
+    time.sleep(0.2)
+    total = 0
+    while not rospy.is_shutdown():
+        try:
+            source = open_source(path, fps=fps, max_frames=max_frames)
+        except SourceError as exc:
+            rospy.logfatal(f"video_driver: {exc}")
+            return 1
+        with source:
+            if total == 0:
+                mode = "depth" if source.has_depth else "no depth: world landmarks"
+                rospy.loginfo(f"video_driver: playing {source.describe()} ({mode})")
+            try:
+                total += play(source, publish, fps, rospy.is_shutdown)
+            except SourceError as exc:
+                rospy.logerr(f"video_driver: {exc}")
+                return 1
+        if not loop:
+            break
+    rospy.loginfo(f"video_driver: finished {path} ({total} frames)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,86 @@
+"""The skeletal model fed by the video driver: a real plain video (world landmarks) and a
+RealSense recording written here from real frames with made depth (depth landmarks)."""
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
+
+from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
+
+sys.path.insert(0, str(Path(__file__).parent))
+from skeletal_helpers import REPO, Collector, Launch, last_status, wait_for  # noqa: E402
+
+pytestmark = pytest.mark.ros
+VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
+LEFT = "/pepper_dcm/LeftArm_controller/command"
+TOPICS = {LEFT: JointTrajectory, "/peppertrace/joint_angles": JointState,
+          "/skeletal_model/status": String, "/gui/system_logs": String}
+
+
+def play(roscore, rospy, tmp_path, video, frames, fps):
+    col = Collector(rospy, TOPICS)
+    launch = Launch(roscore, "skeletal_model.launch", f"video:={video}", "start_enabled:=true",
+                    f"video_max_frames:={frames}", f"video_fps:={fps}",
+                    log=tmp_path / "launch.log")
+    try:
+        wait_for(lambda: "video_driver: finished" in launch.output()
+                 or launch.proc.poll() is not None, 90)
+        wait_for(lambda: False, 1.5)
+        return col, launch.output()
+    finally:
+        launch.stop()
+        col.close()
+
+
+def check_angles(msgs):
+    assert msgs
+    for m in msgs:
+        assert tuple(m.name) == ARM_JOINTS
+        for name, v in zip(m.name, m.position):
+            lo, hi = JOINT_LIMITS[name]
+            assert np.isfinite(v) and lo <= v <= hi
+
+
+def test_plain_video_uses_world_landmarks(roscore, rospy_node, tmp_path):
+    assert VIDEO.exists(), "run 'make setup' (scripts/fetch_sample.py) for the sample video"
+    col, out = play(roscore, rospy_node, tmp_path, VIDEO, 60, 20)
+    assert "video_driver: finished" in out, out[-3000:]
+    status = last_status(col)
+    assert status["mode"] == "world", status
+    assert any("mode world" in m.data for m in col.get("/gui/system_logs"))
+    check_angles(col.get("/peppertrace/joint_angles"))
+    assert len(col.get(LEFT)) >= status["published"] > 5
+
+
+def test_realsense_recording_uses_depth(roscore, rospy_node, tmp_path):
+    from peppertrace.synthetic import write_realsense_recording
+    cap = cv2.VideoCapture(str(VIDEO))
+    frames = [cv2.resize(cap.read()[1], (540, 960)) for _ in range(20)]
+    cap.release()
+    # Made depth: the whole scene as a plane 2.5 m from the camera (no RGB-D recording of a
+    # person exists in any package).
+    depth = np.full((960, 540), 2500, np.uint16)
+    rec = tmp_path / "video_input.db3"
+    write_realsense_recording(rec, frames, [depth] * len(frames), fps=15)
+    col, out = play(roscore, rospy_node, tmp_path, rec, 0, 0)
+    assert "video_driver: finished" in out and "(20 frames)" in out, out[-3000:]
+    status = last_status(col)
+    assert status["mode"] == "depth", status
+    logs = [m.data for m in col.get("/gui/system_logs")]
+    assert any("intrinsics from CameraInfo (540x960" in m for m in logs), logs
+    check_angles(col.get("/peppertrace/joint_angles"))
+    assert status["published"] > 5 and status["bad_frames"] == 0
+
+
+def test_missing_video_says_so(roscore, tmp_path):
+    launch = Launch(roscore, "skeletal_model.launch", f"video:={tmp_path}/nope.mp4",
+                    log=tmp_path / "launch.log")
+    try:
+        assert wait_for(lambda: "no such file or folder" in launch.output(), 60), launch.output()
+    finally:
+        launch.stop()
