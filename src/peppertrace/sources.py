@@ -193,10 +193,17 @@ class RealSenseSource(_Source):
     def _frames(self):
         rs = self.rs
         t0 = None
+        misses = 0
         while True:
-            ok, frames = self.pipe.try_wait_for_frames(2000)
+            ok, frames = self.pipe.try_wait_for_frames(200)
             if not ok:
-                return
+                # The end of the file, or a slow disk: only the playback status tells.
+                misses += 1
+                if (self.playback.current_status() == rs.playback_status.stopped
+                        or misses >= 25):
+                    return
+                continue
+            misses = 0
             if self.align is not None:
                 frames = self.align.process(frames)
             c = frames.get_color_frame()

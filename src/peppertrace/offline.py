@@ -1,0 +1,259 @@
+"""`peppertrace offline INPUT --out DIR [--filter NAME]`: the skeletal model without ROS.
+
+Runs the node's own pipeline (peppertrace.skeletal) over a RealSense recording, a video file
+or an image folder, frame by frame (none dropped), and writes into DIR:
+
+- angles.csv: ``t,tracked,`` then the ten joints (ARM_JOINTS order) per input frame; ``t`` in
+  seconds from the first frame; untracked frames hold the last tracked angles (empty before
+  the first one);
+- trajectory.bag: the two arm controller topics and the joint angles topic, one message each
+  per tracked frame, stamped at the frame's time (start of the run + t), for replay;
+- angles.png: the ten joints over time against Pepper's limits (shaded), untracked gaps
+  left blank;
+- summary.json: frames, tracked_frames, fps (processing speed), mode (depth or world),
+  clamped, speed_limited and refused counts, and what ran.
+
+Exit status: 0 on success (also when nobody is in the video: a warning, all-untracked
+output), 2 for a missing or unreadable input or a bad configuration.
+"""
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .core import skeletal_config
+from .core.config import ConfigError, check_config
+from .core.depth import intrinsics_from_matrix, scale_intrinsics
+from .core.pepper import ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+
+DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "skeletal_model.yaml"
+
+
+class OfflineError(Exception):
+    """An input or option that cannot be used; the message says what to do."""
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "offline", help="turn a recording or video into Pepper arm angles, without ROS",
+        description=__doc__.split("\n\n")[0] + " Writes angles.csv, trajectory.bag, angles.png "
+                    "and summary.json into --out.")
+    p.add_argument("input", help="RealSense .bag/.db3, a video (.mp4 .avi .mov ...) or a folder "
+                                 "of images")
+    p.add_argument("--out", required=True, help="output folder (created if missing)")
+    p.add_argument("--filter", help="filter on the angles (default: the config's)")
+    p.add_argument("--model", choices=skeletal_config.MODELS,
+                   help="MediaPipe model (default: the config's)")
+    p.add_argument("--config", default=str(DEFAULT_CONFIG),
+                   help="skeletal model configuration (default: %(default)s)")
+    p.add_argument("--max-frames", type=int, help="stop after this many frames")
+    p.add_argument("--fps", type=float, help="frame rate of an image folder (default 15)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args):
+    """The command's body; returns the exit status."""
+    try:
+        summary = process(args.input, args.out, filter_name=args.filter, model=args.model,
+                          config=args.config, max_frames=args.max_frames, fps=args.fps,
+                          progress=not args.quiet)
+    except (OfflineError, ConfigError) as exc:
+        print(f"peppertrace offline: error: {exc}", file=sys.stderr)
+        return 2
+    if summary["tracked_frames"] == 0:
+        print(f"peppertrace offline: warning: no person tracked in {args.input} "
+              f"({summary['frames']} frames): the outputs hold no angles. Is a person's upper "
+              f"body (shoulders, elbows, wrists, hips) in view?", file=sys.stderr)
+    else:
+        print(f"peppertrace offline: {summary['tracked_frames']}/{summary['frames']} frames "
+              f"tracked ({summary['mode']} mode, {summary['fps']:.1f} fps); wrote {args.out}",
+              file=sys.stderr)
+    return 0
+
+
+class _Progress:
+    def __init__(self, total, enabled):
+        self.total, self.enabled = total, enabled
+        self.start = self.last = time.monotonic()
+
+    def update(self, n, final=False):
+        now = time.monotonic()
+        if not self.enabled or (now - self.last < 0.5 and not final):
+            return
+        self.last = now
+        rate = n / max(now - self.start, 1e-9)
+        if self.total:
+            frac = min(n / self.total, 1.0)
+            bar = "#" * int(30 * frac)
+            text = f"\r[{bar:<30}] {n}/{self.total} frames, {rate:.1f} fps"
+        else:
+            text = f"\r{n} frames, {rate:.1f} fps"
+        sys.stderr.write(text + ("\n" if final else ""))
+        sys.stderr.flush()
+
+
+def process(input_path, out_dir, filter_name=None, model=None, config=None, max_frames=None,
+            fps=None, progress=False):
+    """Run the pipeline over ``input_path`` and write the outputs; returns the summary."""
+    from .skeletal import SkeletalPipeline
+    from .sources import SourceError, open_source
+
+    cfg = skeletal_config.load(config or DEFAULT_CONFIG)
+    overrides = {k: v for k, v in (("filter", filter_name), ("model", model)) if v}
+    cfg = check_config({**cfg, **overrides}, skeletal_config.SCHEMA, source="command line")
+    try:
+        source = open_source(input_path, fps=fps, max_frames=max_frames)
+    except SourceError as exc:
+        raise OfflineError(str(exc)) from exc
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OfflineError(f"cannot create the output folder {out}: {exc.strerror}") from exc
+    try:
+        pipeline = SkeletalPipeline(cfg)
+    except ValueError as exc:
+        raise OfflineError(str(exc)) from exc
+    pipeline.reset(source.fps)
+    total = source.frame_count
+    if max_frames is not None and total:
+        total = min(total, max_frames)
+    bar = _Progress(total, progress)
+    rows = []
+    base = time.time()
+    started = time.monotonic()
+    mode = "depth" if source.has_depth else "world"
+    problems = set()
+    with source:
+        bag = _BagWriter(out / "trajectory.bag", cfg, base)
+        try:
+            for n, frame in enumerate(source, 1):
+                intr = None
+                if frame.depth is not None:
+                    intr = frame.intrinsics or _config_intrinsics(cfg, frame.bgr.shape)
+                res = pipeline.process(frame.bgr, frame.t, frame.depth, frame.depth_scale, intr)
+                if res.problem:
+                    problems.add(res.problem)
+                rows.append((frame.t, res.command))
+                if res.command is not None:
+                    bag.write(frame.t, res.command, 1.0 / source.fps)
+                bar.update(n)
+        except SourceError as exc:
+            raise OfflineError(str(exc)) from exc
+        finally:
+            bag.close()
+            pipeline.close()
+    bar.update(len(rows), final=True)
+    elapsed = time.monotonic() - started
+    if not rows:
+        raise OfflineError(f"{input_path}: no frame could be read: is the file damaged?")
+    _write_csv(out / "angles.csv", rows)
+    _write_plot(out / "angles.png", rows, str(input_path))
+    counts = pipeline.counts
+    summary = {
+        "input": str(input_path), "source": source.kind, "source_fps": source.fps,
+        "frames": len(rows), "tracked_frames": sum(c is not None for _, c in rows),
+        "fps": len(rows) / elapsed if elapsed > 0 else None, "mode": mode,
+        "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
+        "refused": counts["refused"], "filter": pipeline.filter_name, "model": cfg["model"],
+        "depth_problems": sorted(problems),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def _config_intrinsics(cfg, shape):
+    base = intrinsics_from_matrix(cfg["camera_intrinsics"])
+    size = (cfg["image_width"], cfg["image_height"])
+    return base if size == (shape[1], shape[0]) else scale_intrinsics(base, size,
+                                                                       (shape[1], shape[0]))
+
+
+def _write_csv(path, rows):
+    held = None
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["t", "tracked", *ARM_JOINTS])
+        for t, command in rows:
+            if command is not None:
+                held = command
+            values = [""] * len(ARM_JOINTS) if held is None else [f"{v:.6f}" for v in held]
+            w.writerow([f"{t:.6f}", int(command is not None), *values])
+
+
+def _write_plot(path, rows, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = np.array([r[0] for r in rows])
+    q = np.array([r[1] if r[1] is not None else [np.nan] * 10 for r in rows], dtype=float)
+    fig, axes = plt.subplots(5, 2, figsize=(11, 10), sharex=True)
+    for i, name in enumerate(ARM_JOINTS):
+        ax = axes[i % 5, i // 5]
+        lo, hi = JOINT_LIMITS[name]
+        ax.axhspan(lo, hi, color="tab:green", alpha=0.12, lw=0)
+        ax.axhline(lo, color="tab:green", lw=0.6)
+        ax.axhline(hi, color="tab:green", lw=0.6)
+        ax.plot(t, q[:, i], color="tab:blue", lw=1.2)  # NaN (untracked) leaves a gap
+        ax.set_ylabel(f"{name}\n(rad)", fontsize=8)
+        ax.set_ylim(lo - 0.3, hi + 0.3)
+        ax.tick_params(labelsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle(f"Pepper arm commands from {Path(title).name} (green: joint limits, "
+                 f"gaps: no person tracked)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+class _BagWriter:
+    """The node's three output topics into a rosbag, one message each per tracked frame."""
+
+    def __init__(self, path, cfg, base):
+        import rosbag
+        import rospy
+        from sensor_msgs.msg import JointState
+        from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+        self.rospy, self.JointState = rospy, JointState
+        self.JointTrajectory, self.Point = JointTrajectory, JointTrajectoryPoint
+        self.cfg, self.base = cfg, base
+        self.bag = rosbag.Bag(str(path), "w")
+
+    def write(self, t, command, period):
+        stamp = self.rospy.Time.from_sec(self.base + t)
+        tfs = self.rospy.Duration.from_sec(self.cfg["command_time_s"] or period)
+        for topic, names, values in ((self.cfg["left_arm_command_topic"], LEFT_ARM_JOINTS,
+                                      command[:5]),
+                                     (self.cfg["right_arm_command_topic"], RIGHT_ARM_JOINTS,
+                                      command[5:])):
+            msg = self.JointTrajectory()
+            msg.joint_names = list(names)
+            msg.points = [self.Point(positions=[float(v) for v in values], time_from_start=tfs)]
+            self.bag.write(topic, msg, stamp)
+        js = self.JointState()
+        js.header.stamp = stamp
+        js.name = list(ARM_JOINTS)
+        js.position = [float(v) for v in command]
+        self.bag.write(self.cfg["joint_angles_topic"], js, stamp)
+
+    def close(self):
+        self.bag.close()
+
+
+def main(argv=None):
+    import argparse
+    parser = argparse.ArgumentParser(prog="peppertrace")
+    add_parser(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
