@@ -84,3 +84,17 @@ def test_missing_video_says_so(roscore, tmp_path):
         assert wait_for(lambda: "no such file or folder" in launch.output(), 60), launch.output()
     finally:
         launch.stop()
+
+
+def test_live_launch_without_camera_says_so(roscore, tmp_path):
+    from peppertrace.realsense import connected_devices
+    if connected_devices():
+        pytest.skip("a RealSense camera is connected: the no-camera path cannot be checked")
+    launch = Launch(roscore, "skeletal_model.launch", log=tmp_path / "launch.log")
+    try:
+        assert wait_for(lambda: "no RealSense camera connected" in launch.output(), 60), \
+            launch.output()[-3000:]
+        # The camera node is required: the launch stops instead of idling without images.
+        assert wait_for(lambda: launch.proc.poll() is not None, 30)
+    finally:
+        launch.stop()
