@@ -19,6 +19,7 @@
   <arg name="stub_depth_m" default="2.5"/>
   <arg name="stub_count" default="5"/>
   <arg name="stub_period" default="1.0"/>
+  <arg name="stub_wait_for_go" default="false"/>   <!-- tests: publish once ~go is set -->
   <!-- Video driver. -->
   <arg name="video_fps" default="0"/>   <!-- 0: the recorded rate (image folders: 15) -->
   <arg name="video_loop" default="false"/>
@@ -36,6 +37,7 @@
     <param name="depth_m" value="$(arg stub_depth_m)"/>
     <param name="count" value="$(arg stub_count)"/>
     <param name="period" value="$(arg stub_period)"/>
+    <param name="wait_for_go" value="$(arg stub_wait_for_go)"/>
   </node>
 
   <group unless="$(arg unit_test)">

@@ -54,6 +54,9 @@ class Collector:
         with self.lock:
             self.msgs[topic].append(msg)
 
+    def connected(self):
+        return all(s.get_num_connections() > 0 for s in self.subs)
+
     def get(self, topic):
         with self.lock:
             return list(self.msgs[topic])

@@ -33,8 +33,12 @@ COUNT = 5
 def run_unit_test(roscore, rospy, tmp_path, *args):
     col = Collector(rospy, TOPICS)
     launch = Launch(roscore, "skeletal_model.launch", "unit_test:=true", f"stub_count:={COUNT}",
-                    "stub_period:=0.4", *args, log=tmp_path / "launch.log")
+                    "stub_period:=0.4", "stub_wait_for_go:=true", *args,
+                    log=tmp_path / "launch.log")
     try:
+        # Messages sent before this process connects to the node would be lost.
+        assert wait_for(col.connected, 60), launch.output()[-3000:]
+        rospy.set_param("/stub_camera/go", True)
         done = wait_for(lambda: last_status(col).get("processed", 0) >= COUNT
                         or launch.proc.poll() is not None, 90)
         wait_for(lambda: False, 1.5)  # let the last messages arrive
@@ -43,6 +47,8 @@ def run_unit_test(roscore, rospy, tmp_path, *args):
     finally:
         launch.stop()
         col.close()
+        if rospy.has_param("/stub_camera/go"):
+            rospy.delete_param("/stub_camera/go")
 
 
 def check_arm(msg, names):
@@ -95,3 +101,39 @@ def test_photo_without_person_publishes_nothing(roscore, rospy_node, tmp_path):
     assert col.get("/peppertrace/joint_angles") == []
     events = [m.data for m in col.get("/peppertrace/skeletal_model/events")]
     assert events.count("person_lost") == 1 and "person_found" not in events
+
+
+def test_idle_until_enabled_and_filter_command(roscore, rospy_node, tmp_path):
+    from std_srvs.srv import SetBool
+    rospy = rospy_node
+    col = Collector(rospy, TOPICS)
+    cmd = rospy.Publisher("/gui/commands", String, queue_size=10)
+    launch = Launch(roscore, "skeletal_model.launch", "unit_test:=true", "start_enabled:=false",
+                    "stub_count:=12", "stub_period:=0.3", "stub_wait_for_go:=true",
+                    log=tmp_path / "launch.log")
+    try:
+        assert wait_for(lambda: col.connected() and cmd.get_num_connections() > 0, 60)
+        rospy.set_param("/stub_camera/go", True)
+        wait_for(lambda: "published image pair 3/12" in launch.output(), 30)
+        assert col.get(LEFT) == [] and last_status(col).get("processed") == 0
+        cmd.publish(String(data="FILTER,nope"))
+        cmd.publish(String(data="FILTER,none"))
+        rospy.wait_for_service("/skeletal_model/enable", 10)
+        assert rospy.ServiceProxy("/skeletal_model/enable", SetBool)(True).success
+        assert wait_for(lambda: len(col.get(LEFT)) >= 2, 30), launch.output()[-3000:]
+        logs = [m.data for m in col.get("/gui/system_logs")]
+        assert any(l.startswith("[ERROR] [Skeletal Model] unknown filter 'nope' refused: valid "
+                                "filters are") for l in logs), logs
+        assert wait_for(lambda: any("filter set to none" in m.data
+                                    for m in col.get("/gui/system_logs")), 10)
+        assert rospy.ServiceProxy("/skeletal_model/enable", SetBool)(False).success
+        wait_for(lambda: False, 0.8)
+        n = len(col.get(LEFT))
+        wait_for(lambda: False, 1.0)
+        assert len(col.get(LEFT)) == n  # idle again: no more commands
+    finally:
+        launch.stop()
+        col.close()
+        cmd.unregister()
+        if rospy.has_param("/stub_camera/go"):
+            rospy.delete_param("/stub_camera/go")

@@ -61,6 +61,13 @@ def main():
             return 1
         rospy.sleep(0.1)
     rospy.sleep(0.3)  # let the subscriber finish connecting both topics
+    if rospy.get_param("~wait_for_go", False):
+        # A test first connects to the skeletal model's outputs, then sets ~go.
+        while not rospy.is_shutdown() and not rospy.get_param("~go", False):
+            if rospy.get_time() > deadline:
+                rospy.logerr("stub camera: ~go was never set; giving up")
+                return 1
+            rospy.sleep(0.05)
     for i in range(count):
         if rospy.is_shutdown():
             break
