@@ -5,6 +5,7 @@
   <arg name="data_dir" default="" doc="overrides data_logger.data_dir"/>
   <arg name="demo_name" default="" doc="overrides data_logger.demo_name"/>
   <arg name="robot" default="" doc="pepper or sim: overrides robot.yaml's robot"/>
+  <arg name="network_interface" default="" doc="overrides robot.yaml's pepper.network_interface"/>
   <arg name="unit_test" default="false"/>
 
   <node pkg="peppertrace" type="demonstration_recorder" name="demonstration_recorder"
@@ -13,6 +14,7 @@
     <param name="data_dir" value="$(arg data_dir)"/>
     <param name="demo_name" value="$(arg demo_name)"/>
     <param name="robot" value="$(arg robot)"/>
+    <param name="network_interface" value="$(arg network_interface)"/>
   </node>
 
   <node if="$(arg unit_test)" pkg="peppertrace" type="demonstration_recorder_stub"

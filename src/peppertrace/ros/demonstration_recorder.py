@@ -67,6 +67,9 @@ class DemonstrationRecorder:
             raise ConfigError(f"{path}: not valid YAML ({exc}): fix the syntax") from None
         if self.cfg["robot"]:
             values["robot"] = self.cfg["robot"]
+        iface = rospy.get_param("~network_interface", "")
+        if iface:
+            values.setdefault("pepper", {})["network_interface"] = iface
         return values
 
     def command(self, text):
