@@ -8,7 +8,7 @@ demos_topic: /peppertrace/demos
 robot_config: robot.yaml
 data_logger:
   topics_list: [estimated_angles]
-  data_dir: ~/.ros/peppertrace/demos
+  data_dir: ~/peppertrace_demos
   demo_name: demo
 replay:
   lead_in_speed_fraction: 0.2

@@ -2,6 +2,8 @@
 
     peppertrace statecharts export --out docs/statecharts
     peppertrace statecharts check
+    peppertrace offline INPUT --out DIR [--filter NAME]
+    peppertrace camera intrinsics | record OUT.bag
 """
 import argparse
 import sys
@@ -57,13 +59,10 @@ def build_parser():
     sc.add_argument("--out", default=str(DIAGRAMS), help="diagram folder (default %(default)s)")
     sc.add_argument("--charts", default=str(STATECHARTS), help="statechart folder (default %(default)s)")
     sc.set_defaults(func=cmd_statecharts)
-    for name in ("offline", "camera"):
-        try:
-            module = __import__(f"peppertrace.{'offline' if name == 'offline' else 'camera_cli'}",
-                                fromlist=["add_parser"])
-        except ImportError:
-            continue
-        module.add_parser(sub)
+    from peppertrace import camera_cli, offline
+
+    offline.add_parser(sub)
+    camera_cli.add_parser(sub)
     return parser
 
 

@@ -25,7 +25,7 @@ def _roles(value):
 DATA_LOGGER = {
     "topics_list": (list, ["estimated_angles"], "what START_RECORD records until a RECORD[...] "
                     "command says otherwise: kinds or topic names", _kinds_or_topics),
-    "data_dir": (str, "~/.ros/peppertrace/demos", "root folder of the recordings ('~' expands)"),
+    "data_dir": (str, "~/peppertrace_demos", "root folder of the recordings ('~' expands)"),
     "demo_name": (str, "demo", "folder inside data_dir for recordings without a name"),
     "topics": (dict, {}, "topic names per role, overriding the defaults "
                f"({', '.join(f'{k}={v}' for k, v in DEFAULT_TOPICS.items())})", _roles),

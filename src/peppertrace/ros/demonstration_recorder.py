@@ -91,9 +91,15 @@ class DemonstrationRecorder:
             while not rospy.is_shutdown():
                 self.chart.drain(timeout=rate_s)
                 # Guards read the world (frames arriving, replay state): publish when they change.
-                self.display.state_changed(self.chart.snapshot())
+                self.display.state_changed(self.snapshot())
         finally:
             self.close()
+
+    def snapshot(self):
+        """The chart's snapshot plus what the GUI's lights need beyond the states."""
+        snap = self.chart.snapshot()
+        snap["camera"] = "ok" if self.skeletal.frames_arriving() else "no frames"
+        return snap
 
     def close(self):
         for handler in self.inputs:
