@@ -38,7 +38,7 @@ def test_json_file_works(tmp_path):
     ("rate: 3\n", ["missing key 'name'", "add 'name:"]),
     ("name: x\nrat: 3\n", ["unknown key 'rat'", "did you mean 'rate'"]),
     ("name: x\nrate: fast\n", ["'rate' must be a number", "'fast'", "rate: 15.0"]),
-    ("name: x\ncount: true\n", ["'count' must be a integer"]),
+    ("name: x\ncount: true\n", ["'count' must be an integer"]),
     ("name: x\nrate: -1\n", ["'rate' = -1", "greater than 0"]),
     ("- a\n- b\n", ["mapping of key: value"]),
     ("name: [x\n", ["not valid YAML", "line"]),

@@ -21,12 +21,12 @@ def test_overrides_and_int_for_float():
 
 
 @pytest.mark.parametrize("values, words", [
-    ({"rate": 50}, "unknown key 'rate'.*known keys are"),
-    ({"rate_hz": "fast"}, "'rate_hz'.*must be a number"),
-    ({"rate_hz": 0}, "must be above 0"),
+    ({"rate": 50}, "unknown key 'rate' \\(did you mean 'rate_hz'\\?\\).*valid keys are"),
+    ({"rate_hz": "fast"}, "'rate_hz' must be a number"),
+    ({"rate_hz": 0}, "must be a finite number above 0"),
     ({"rate_hz": float("nan")}, "finite number"),
     ({"stick_figure_width": 10}, "at least 40x40"),
-    ({"stick_figure_width": True}, "must be a whole number"),
+    ({"stick_figure_width": True}, "'stick_figure_width' must be an integer"),
 ])
 def test_bad_sim_config(values, words):
     with pytest.raises(ValueError, match=words):
@@ -34,9 +34,9 @@ def test_bad_sim_config(values, words):
 
 
 def test_bad_robot_config():
-    with pytest.raises(ValueError, match="unknown key 'lanch'"):
+    with pytest.raises(ValueError, match="pepper: unknown key 'lanch' \\(did you mean 'launch'"):
         robot_config({"pepper": {"lanch": "x.launch"}})
-    with pytest.raises(ValueError, match="'requires'.*must be a list"):
+    with pytest.raises(ValueError, match="sim: key 'requires' must be a list"):
         robot_config({"sim": {"requires": "naoqi_driver"}})
 
 

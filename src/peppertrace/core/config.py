@@ -93,7 +93,7 @@ def check_config(data, schema, source="<config>"):
             continue
         value = data[key]
         if not _matches(value, t):
-            raise ConfigError(f"{source}: key {key!r} must be a {type_name(t)} ({description}), "
+            raise ConfigError(f"{source}: key {key!r} must be {_article(type_name(t))} ({description}), "
                               f"got {value!r} ({type(value).__name__}): write e.g. "
                               f"'{key}: {_example(t, default)}'")
         wants_float = t is float or (isinstance(t, tuple) and float in t and int not in t)
@@ -105,6 +105,10 @@ def check_config(data, schema, source="<config>"):
                 raise ConfigError(f"{source}: key {key!r} = {value!r}: {problem}")
         out[key] = value
     return out
+
+
+def _article(name):
+    return ("an " if name[0] in "aeiou" else "a ") + name
 
 
 def _example(t, default):

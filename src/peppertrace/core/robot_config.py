@@ -3,9 +3,9 @@
 Every key has its default here (the one place they are documented); files only override.
 `check` refuses unknown keys and wrong types with a message naming the key and the fix.
 """
-import copy
 import math
 
+from peppertrace.core.config import check_config
 from peppertrace.core.pepper import ARM_COMMAND_TOPICS
 
 # config/pepper_sim.yaml (loaded as the pepper_sim node's private parameters).
@@ -57,63 +57,60 @@ ROBOT_DEFAULTS = {
 }
 
 
-def _type_name(value):
-    return {bool: "true/false", int: "a whole number", float: "a number", str: "text",
-            list: "a list", dict: "a mapping"}.get(type(value), type(value).__name__)
+def _finite_non_negative(value):
+    if not math.isfinite(value) or value < 0:
+        return "must be a finite number >= 0"
+    return None
 
 
-def check(values, defaults, where):
-    """Return `defaults` overridden by `values`; raise ValueError naming a bad key and the fix."""
-    out = copy.deepcopy(defaults)
-    for key, value in dict(values or {}).items():
-        if key not in defaults:
-            raise ValueError(f"unknown key '{key}' in {where}: known keys are "
-                             f"{', '.join(sorted(defaults))}")
-        default = defaults[key]
-        if isinstance(default, dict) and default and isinstance(value, dict) \
-                and key not in ("args",):
-            out[key] = check(value, default, f"{where}: {key}")
-            continue
-        ok = isinstance(value, type(default)) and not (isinstance(value, bool)
-                                                       and not isinstance(default, bool))
-        if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
-            value, ok = float(value), True
-        if not ok:
-            raise ValueError(f"'{key}' in {where} is {value!r}: it must be {_type_name(default)} "
-                             f"(default {default!r})")
-        if isinstance(value, float) and (not math.isfinite(value) or value < 0):
-            raise ValueError(f"'{key}' in {where} is {value}: it must be a finite number >= 0")
-        out[key] = value
-    return out
+def _above_zero(value):
+    if not math.isfinite(value) or value <= 0:
+        return "must be a finite number above 0 (50 is Pepper's)"
+    return None
 
 
-def pepper_sim_config(values=None, where="config/pepper_sim.yaml"):
-    cfg = check(values, PEPPER_SIM_DEFAULTS, where)
-    if cfg["rate_hz"] <= 0:
-        raise ValueError(f"'rate_hz' in {where} is {cfg['rate_hz']}: it must be above 0 (50 is "
-                         "Pepper's)")
-    if cfg["stick_figure_width"] < 40 or cfg["stick_figure_height"] < 40:
-        raise ValueError(f"stick figure size in {where} is {cfg['stick_figure_width']}x"
-                         f"{cfg['stick_figure_height']}: use at least 40x40")
-    return cfg
+def _at_least_40(value):
+    return None if value >= 40 else "use at least 40x40 pixels for the stick figure"
 
+
+def _schema(defaults, checks=None):
+    """A core.config schema from a defaults table: the type is the default's type."""
+    checks = checks or {}
+    schema = {}
+    for key, default in defaults.items():
+        kind = float if isinstance(default, float) else type(default)
+        check = checks.get(key, _finite_non_negative if kind is float else None)
+        schema[key] = (kind, default, key.replace("_", " "), check)
+    return schema
+
+
+PEPPER_SIM_SCHEMA = _schema(PEPPER_SIM_DEFAULTS, {
+    "rate_hz": _above_zero, "stick_figure_width": _at_least_40,
+    "stick_figure_height": _at_least_40})
 
 # The keys of one handler's section (another robot adds a section with these keys).
 HANDLER_SECTION_DEFAULTS = {
     "package": "", "launch": "", "args": {}, "requires": [], "network_interface": "",
     "install_hint": "",
 }
+HANDLER_SCHEMA = _schema(HANDLER_SECTION_DEFAULTS)
+ROBOT_SCHEMA = _schema({k: v for k, v in ROBOT_DEFAULTS.items() if not isinstance(v, dict)})
+
+
+def pepper_sim_config(values=None, where="config/pepper_sim.yaml"):
+    return check_config(dict(values or {}), PEPPER_SIM_SCHEMA, source=where)
 
 
 def robot_config(values=None, where="config/robot.yaml"):
     """Checked robot config; a mapping under a new key is another robot's handler section."""
     values = dict(values or {})
-    extra = {k: v for k, v in values.items() if k not in ROBOT_DEFAULTS and isinstance(v, dict)}
-    cfg = check({k: v for k, v in values.items() if k not in extra}, ROBOT_DEFAULTS, where)
-    for name, section in extra.items():
-        cfg[name] = check(section, HANDLER_SECTION_DEFAULTS, f"{where}: {name}")
+    sections = {k: v for k, v in values.items() if isinstance(v, dict)}
+    cfg = check_config({k: v for k, v in values.items() if k not in sections}, ROBOT_SCHEMA,
+                       source=where)
     for name in ("sim", "pepper"):
-        cfg[name] = {**HANDLER_SECTION_DEFAULTS, **cfg[name]}
+        sections[name] = {**ROBOT_DEFAULTS[name], **sections.get(name, {})}
+    for name, section in sections.items():
+        cfg[name] = check_config(section, HANDLER_SCHEMA, source=f"{where}: {name}")
     return cfg
 
 

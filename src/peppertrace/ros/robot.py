@@ -6,7 +6,7 @@ simulated Pepper, any other address the robot named by the config's ``robot`` ke
 posts ``connected`` once the robot's ``ready_topic`` (/joint_states) delivers a message,
 ``connection_failed(reason=...)`` when it does not, ``robot_lost(reason=...)`` when the
 bring-up exits while connected, and stops it with SIGINT (then SIGTERM, then SIGKILL) on
-disconnect. Config keys: peppertrace.core.robot_config.ROBOT_DEFAULTS.
+disconnect. Config keys and defaults: peppertrace.core.robot_config (ROBOT_DEFAULTS, HANDLER_SCHEMA).
 """
 import collections
 import os
