@@ -73,6 +73,30 @@ def _at_least_40(value):
     return None if value >= 40 else "use at least 40x40 pixels for the stick figure"
 
 
+DESCRIPTIONS = {
+    "left_command_topic": "left arm trajectory_msgs/JointTrajectory in",
+    "right_command_topic": "right arm trajectory_msgs/JointTrajectory in",
+    "joint_states_topic": "sensor_msgs/JointState out (position and velocity)",
+    "rate_hz": "control and /joint_states rate",
+    "report_topic": "latched JSON: received, refused, clamped, speed_limited",
+    "stick_figure_topic": "bgr8 image of Pepper's arms, front and side",
+    "stick_figure_rate_hz": "stick figure rate; 0 turns it off",
+    "stick_figure_width": "stick figure width, pixels",
+    "stick_figure_height": "stick figure height, pixels",
+    "robot": "handler for CONNECT (a key of ROBOT_HANDLERS); CONNECT,sim always uses sim",
+    "ready_topic": "connected once a message arrives here",
+    "ready_timeout_s": "connection_failed when nothing arrives in this time",
+    "stop_timeout_s": "after SIGINT, wait this long before terminating the bring-up",
+    "silence_timeout_s": "robot_lost when ready_topic falls silent this long (0: never)",
+    "package": "ROS package of the bring-up launch file",
+    "launch": "bring-up launch file started on CONNECT",
+    "args": "launch arguments; {ip}, {port}, {network_interface} are filled in",
+    "requires": "ROS packages that must be installed, checked before starting",
+    "network_interface": "this computer's network interface facing the robot",
+    "install_hint": "what to tell the user when a required package is missing",
+}
+
+
 def _schema(defaults, checks=None):
     """A core.config schema from a defaults table: the type is the default's type."""
     checks = checks or {}
@@ -80,7 +104,7 @@ def _schema(defaults, checks=None):
     for key, default in defaults.items():
         kind = float if isinstance(default, float) else type(default)
         check = checks.get(key, _finite_non_negative if kind is float else None)
-        schema[key] = (kind, default, key.replace("_", " "), check)
+        schema[key] = (kind, default, DESCRIPTIONS[key], check)
     return schema
 
 
