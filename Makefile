@@ -29,6 +29,7 @@ soak: $(STAMP)
 
 docs: $(STAMP)
 	$(VENV)/bin/peppertrace statecharts export --out docs/statecharts
+	$(PY) -m peppertrace.docs config docs/configuration.md
 
 clean:
 	rm -rf $(VENV) .cache build .pytest_cache
