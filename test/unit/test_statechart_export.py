@@ -40,3 +40,14 @@ def test_check_fails_after_renaming_a_state(tmp_path):
     assert out.returncode == 1
     assert "demonstration.mmd differs" in out.stderr
     assert "demonstration.svg was not generated from the current" in out.stderr
+
+
+def test_configuration_reference_is_current_and_checked(tmp_path):
+    from peppertrace import docs
+
+    assert docs.main(["check", "docs/configuration.md"]) == 0
+    stale = tmp_path / "configuration.md"
+    stale.write_text(docs.config_reference().replace("| sync_slop |", "| sync_slope |"))
+    assert docs.main(["check", str(stale)]) == 1
+    assert docs.main(["config", str(stale)]) == 0
+    assert docs.main(["check", str(stale)]) == 0
