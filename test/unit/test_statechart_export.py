@@ -44,8 +44,9 @@ def test_check_fails_after_renaming_a_state(tmp_path):
 
 def test_configuration_reference_is_current_and_checked(tmp_path):
     from peppertrace import docs
+    from peppertrace.paths import SOURCE_ROOT
 
-    assert docs.main(["check", "docs/configuration.md"]) == 0
+    assert docs.main(["check", str(SOURCE_ROOT / "docs" / "configuration.md")]) == 0
     stale = tmp_path / "configuration.md"
     stale.write_text(docs.config_reference().replace("| sync_slop |", "| sync_slope |"))
     assert docs.main(["check", str(stale)]) == 1
