@@ -45,3 +45,21 @@ def test_spec_recorder_unit_test(rospy_node, roscore, tmp_path):
     order = [x for x in seen if x in ("Logger_Recording", "Player_Replaying")]
     assert order == ["Logger_Recording", "Player_Replaying"], seen
     assert all("Robot_Disconnected" in s for s in states)
+
+
+def test_the_same_sequence_runs_under_rostest(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[2]
+    env = dict(os.environ, ROS_HOME=str(tmp_path), ROS_LOG_DIR=str(tmp_path / "log"),
+               ROS_PACKAGE_PATH=f"{repo}:{os.environ.get('ROS_PACKAGE_PATH', '')}",
+               PATH=str(Path(sys.executable).parent) + os.pathsep + os.environ["PATH"])
+    env.pop("ROS_MASTER_URI", None)   # rostest starts its own master
+    out = subprocess.run(["rostest", "peppertrace", "recorder_unit_test.test",
+                          f"data_dir:={tmp_path / 'data'}"], env=env, capture_output=True,
+                         text=True, timeout=180)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-2000:]
+    assert "SUCCESS" in out.stdout and "* TESTS: 1" in out.stdout
