@@ -80,3 +80,15 @@ def test_sanitise_clamps_refuses_nan_and_limits_speed():
     prev = sanitise(LEFT_ARM_JOINTS, [0, 0.5, 0, -0.5, 0])
     step = sanitise(LEFT_ARM_JOINTS, [2, 0.5, 0, -0.5, 0], prev, 0.02, 0.5)
     assert step[0] == pytest.approx(7.34 * 0.5 * 0.02)
+
+
+def test_sanitise_keeps_the_elbow_collision_limit():
+    from peppertrace.core.pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS, elbow_roll_limits
+
+    # Elbow yaw past -60 deg with the roll at -89 deg is inside Pepper's collision zone.
+    q = sanitise(LEFT_ARM_JOINTS, [0.0, 0.5, -1.5, -1.55, 0.0])
+    lo, hi = elbow_roll_limits("L", -1.5)
+    assert lo - 1e-9 <= q[3] <= hi + 1e-9
+    q = sanitise(RIGHT_ARM_JOINTS, [0.0, -0.5, 1.5, 1.55, 0.0])
+    lo, hi = elbow_roll_limits("R", 1.5)
+    assert lo - 1e-9 <= q[3] <= hi + 1e-9

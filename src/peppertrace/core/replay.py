@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from peppertrace.core.pepper import JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY, RIGHT_ARM_JOINTS
+from peppertrace.core.pepper import (ARM_JOINTS, LEFT_ARM_JOINTS, MAX_VELOCITY, REST_VECTOR,
+                                     RIGHT_ARM_JOINTS, clamp_to_limits)
 from peppertrace.core.trajectory import min_jerk_duration as trajectory_duration
 from peppertrace.core.trajectory import minimum_jerk
 
@@ -105,10 +106,17 @@ def sanitise(joints, positions, previous=None, dt=None, speed_fraction=1.0):
     q = np.asarray(positions, float)
     if q.shape != (len(joints),) or not np.all(np.isfinite(q)):
         return None
-    lo = np.array([JOINT_LIMITS[j][0] for j in joints])
-    hi = np.array([JOINT_LIMITS[j][1] for j in joints])
-    q = np.clip(q, lo, hi)
+    q = _clamp(joints, q)
     if previous is not None and dt is not None and dt > 0:
         step = np.array([MAX_VELOCITY[j] for j in joints]) * speed_fraction * dt
-        q = np.clip(q, previous - step, previous + step)
+        # The speed step starts from a safe pose, so clamping again keeps both rules.
+        q = _clamp(joints, np.clip(q, previous - step, previous + step))
     return q
+
+
+def _clamp(joints, q):
+    """Pepper's limits with the elbow collision limit, for any subset of the ten joints."""
+    full = REST_VECTOR.copy()
+    index = [ARM_JOINTS.index(j) for j in joints]
+    full[index] = q
+    return clamp_to_limits(full)[index]
