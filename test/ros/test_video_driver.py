@@ -48,7 +48,8 @@ def check_angles(msgs):
 
 def test_plain_video_uses_world_landmarks(roscore, rospy_node, tmp_path):
     assert VIDEO.exists(), "run 'make setup' (scripts/fetch_sample.py) for the sample video"
-    col, out = play(roscore, rospy_node, tmp_path, VIDEO, 60, 20)
+    # Paced well below the inference rate, so a loaded machine still processes most frames.
+    col, out = play(roscore, rospy_node, tmp_path, VIDEO, 60, 10)
     assert "video_driver: finished" in out, out[-3000:]
     status = last_status(col)
     assert status["mode"] == "world", status
@@ -67,7 +68,7 @@ def test_realsense_recording_uses_depth(roscore, rospy_node, tmp_path):
     depth = np.full((960, 540), 2500, np.uint16)
     rec = tmp_path / "video_input.db3"
     write_realsense_recording(rec, frames, [depth] * len(frames), fps=15)
-    col, out = play(roscore, rospy_node, tmp_path, rec, 0, 0)
+    col, out = play(roscore, rospy_node, tmp_path, rec, 0, 5)
     assert "video_driver: finished" in out and "(20 frames)" in out, out[-3000:]
     status = last_status(col)
     assert status["mode"] == "depth", status
