@@ -12,7 +12,8 @@ Colour conversion uses ``cv2.cvtColor``: a reversed view (``bgr[..., ::-1]``) is
 by MediaPipe but costs a hidden ~9 ms copy a frame at 1280x720.
 """
 import os
-from collections import namedtuple
+import time
+from collections import deque, namedtuple
 from pathlib import Path
 
 import cv2
@@ -70,15 +71,97 @@ def _make_pose_class():
     return _Pose
 
 
+class ThreadChooser:
+    """Chooses between ``many`` XNNPACK threads and one from measured inference times.
+
+    Many threads win on idle cores (full model at 1280x720: 22 ms with 2 threads, 38 ms with
+    one), but XNNPACK waits for its slowest thread at every layer: when other processes hold
+    the cores, each layer waits for a time slice and a frame takes 0.5-1.5 s (measured here
+    with other work on the machine) where one thread takes 50 ms. So: measure both at the
+    start (one window each); run many threads while their median time stays within 1.5x of
+    their baseline and below one thread's (three frames in a row over twice both end it at
+once); otherwise run one thread and probe many again
+    later. A probe gives up at its first frame slower than 1.5x one thread's time, so a failed
+    probe costs one slow frame, and failed probes come ever more rarely (``probe_s``: the
+    first and the longest interval).
+    """
+
+    def __init__(self, many, window=8, probe_s=(5.0, 60.0), clock=time.monotonic):
+        self.many = int(many)
+        self.current = self.many
+        self.window = window
+        self._recent = deque(maxlen=window)
+        self._clock = clock
+        self._probe_min, self._probe_max = probe_s
+        self._probe_interval = self._probe_min
+        self._next_probe = 0.0
+        self._probing = False
+        self.baseline_many = None
+        self.one_s = None
+        self.switches = 0
+
+    def _switch(self, threads, probe_in=None):
+        self.current = threads
+        self._recent.clear()
+        self.switches += 1
+        if threads == 1:
+            self._next_probe = self._clock() + (self._probe_interval if probe_in is None
+                                                else probe_in)
+        else:
+            self._probing = True
+        return threads
+
+    def _failed_probe(self):
+        self._probing = False
+        self._probe_interval = min(2 * self._probe_interval, self._probe_max)
+        return self._switch(1)
+
+    def observe(self, seconds):
+        """One frame's inference time at ``current`` threads -> the threads for the next."""
+        if self.many <= 1:
+            return self.current
+        self._recent.append(seconds)
+        if self._probing and self.one_s is not None and seconds > 1.5 * self.one_s:
+            return self._failed_probe()
+        if (self.current == self.many and not self._probing and self.baseline_many
+                and len(self._recent) >= 3
+                and min(list(self._recent)[-3:]) > 2 * max(self.baseline_many, self.one_s)):
+            return self._switch(1)  # three frames in a row far too slow: no need to wait
+        if len(self._recent) < self.window:
+            return self.current
+        med = float(np.median(self._recent))
+        if self.current == 1:
+            self.one_s = med
+            return self._switch(self.many) if self._clock() >= self._next_probe else 1
+        if self.one_s is None:  # first window: now measure one thread, then probe at once
+            self.baseline_many = med
+            return self._switch(1, probe_in=0.0)
+        if self._probing:
+            self._probing = False
+            if med >= self.one_s:
+                return self._failed_probe()
+            self._probe_interval = self._probe_min
+            self.baseline_many = med
+            return self.many
+        self.baseline_many = min(self.baseline_many, med)
+        if med > 1.5 * self.baseline_many or med > self.one_s:
+            return self._switch(1)
+        return self.many
+
+
 class PoseEstimator:
     """One person's pose per frame, tracking between frames (video mode).
 
     ``model``: lite, full or heavy; ``threads``: XNNPACK threads (None = every usable core,
-    capped at the usable cores). Raises ValueError for an unknown or uninstalled model.
+    capped at the usable cores). ``adaptive`` (live use only): with more than one thread,
+    fall back to one while the cores are busy (ThreadChooser); the landmarks of either
+    thread count are identical, but a switch restarts tracking, so results then depend on
+    the machine's load (the offline command keeps it off to stay reproducible).
+    Raises ValueError for an unknown or uninstalled model.
     """
 
     def __init__(self, model="full", threads=None, static_image_mode=False,
-                 min_detection_confidence=0.5, min_tracking_confidence=0.5):
+                 min_detection_confidence=0.5, min_tracking_confidence=0.5, adaptive=False):
         if model not in MODEL_COMPLEXITY:
             raise ValueError(f"unknown MediaPipe model {model!r}: use one of "
                              f"{', '.join(MODEL_COMPLEXITY)}")
@@ -89,24 +172,52 @@ class PoseEstimator:
         usable = usable_cores()
         self.threads = usable if threads is None else max(1, min(int(threads), usable))
         self.model = model
-        self._pose = _make_pose_class()(
-            self.threads, static_image_mode=static_image_mode,
-            model_complexity=MODEL_COMPLEXITY[model], smooth_landmarks=True,
-            enable_segmentation=False, min_detection_confidence=min_detection_confidence,
-            min_tracking_confidence=min_tracking_confidence)
+        self.max_threads = self.threads
+        self.last_s = 0.0
+        options = dict(static_image_mode=static_image_mode,
+                       model_complexity=MODEL_COMPLEXITY[model], smooth_landmarks=True,
+                       enable_segmentation=False,
+                       min_detection_confidence=min_detection_confidence,
+                       min_tracking_confidence=min_tracking_confidence)
+        self.chooser = ThreadChooser(self.threads) if adaptive and self.threads > 1 else None
+        # Both graphs are built now: building one mid-stream would stall a frame by ~1 s.
+        counts = (self.threads, 1) if self.chooser else (self.threads,)
+        self._graphs = {n: _make_pose_class()(n, **options) for n in counts}
+        self._pose = self._graphs[self.threads]
         if not self._pose.inference_nodes:
             raise RuntimeError("no InferenceCalculator in MediaPipe's pose graph: this wrapper "
                                "needs mediapipe 0.10.21 (requirements.txt)")
 
-    def process(self, bgr):
-        """Landmarks of the person in a BGR uint8 image, or None when nobody is found."""
-        if bgr.dtype != np.uint8 or bgr.ndim != 3 or bgr.shape[2] != 3:
-            raise ValueError(f"expected a BGR uint8 image (H, W, 3), got {bgr.dtype} {bgr.shape}")
-        rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+    def process(self, image, order="bgr"):
+        """Landmarks of the person in a uint8 (H, W, 3) image, or None when nobody is found.
+
+        ``order`` "bgr" (OpenCV's) or "rgb" (MediaPipe's own, and what a RealSense publishes:
+        no conversion at all). The image may be a read-only view (of a ROS message's data).
+        """
+        if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] != 3:
+            raise ValueError(f"expected a {order.upper()} uint8 image (H, W, 3), got "
+                             f"{image.dtype} {image.shape}")
+        if order == "bgr":
+            rgb = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+        elif order == "rgb":
+            # MediaPipe copies the pixels into its own frame; a strided view would make that
+            # copy silently slow (module docstring), so only a contiguous array goes as is.
+            rgb = np.ascontiguousarray(image)
+        else:
+            raise ValueError(f"colour order {order!r}: use 'bgr' or 'rgb'")
+        t0 = time.perf_counter()
         res = self._pose.process(rgb)
+        self.last_s = time.perf_counter() - t0
+        if self.chooser is not None:
+            threads = self.chooser.observe(self.last_s)
+            if threads != self.threads:
+                # The other graph's tracking state is from another moment: start it afresh.
+                self.threads = threads
+                self._pose = self._graphs[threads]
+                self._pose.reset()
         if res.pose_landmarks is None:
             return None
-        h, w = bgr.shape[:2]
+        h, w = image.shape[:2]
         lm = res.pose_landmarks.landmark
         arr = np.array([(p.x, p.y, p.visibility) for p in lm], dtype=float)
         pixels = arr[:, :2] * (w, h)
@@ -117,9 +228,10 @@ class PoseEstimator:
         return PoseResult(pixels, arr[:, 2], world, w, h)
 
     def close(self):
-        if self._pose is not None:
-            self._pose.close()
-            self._pose = None
+        for graph in self._graphs.values():
+            graph.close()
+        self._graphs = {}
+        self._pose = None
 
     def __enter__(self):
         return self
@@ -138,13 +250,14 @@ _CONNECTIONS = None
 ARM_LANDMARKS = (11, 12, 13, 14, 15, 16, 23, 24)
 
 
-def draw_skeleton(bgr, result, min_visibility=0.5, tracked=True, text=None):
+def draw_skeleton(bgr, result, min_visibility=0.5, tracked=True, text=None, copy=True):
     """A copy of the frame with the skeleton drawn; arm landmarks stand out.
 
     ``tracked`` False draws the skeleton grey (landmarks seen, but not all arm joints).
+    ``copy`` False draws into ``bgr`` itself (a frame the caller made for drawing).
     """
     global _CONNECTIONS
-    out = bgr.copy()
+    out = bgr.copy() if copy else bgr
     if result is not None:
         if _CONNECTIONS is None:
             _CONNECTIONS = _connections()

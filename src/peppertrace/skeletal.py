@@ -24,15 +24,20 @@ FrameResult.tracked = property(lambda self: self.step.command is not None)
 class SkeletalPipeline:
     """MediaPipe + lifting + ArmPipeline, configured by a checked skeletal config dict."""
 
-    def __init__(self, cfg, estimator=None):
+    def __init__(self, cfg, estimator=None, adaptive_threads=False):
         self.cfg = cfg
+        # adaptive_threads (the live node): with inference_threads null, fall back to one
+        # thread while the cores are busy (pose.ThreadChooser).
         self.estimator = estimator or PoseEstimator(
             cfg["model"], cfg["inference_threads"],
             min_detection_confidence=cfg["min_detection_confidence"],
-            min_tracking_confidence=cfg["min_tracking_confidence"])
+            min_tracking_confidence=cfg["min_tracking_confidence"],
+            adaptive=adaptive_threads and cfg["inference_threads"] is None)
         self.filter_name = cfg["filter"]
         self.arms = None
         self.rate_hz = None
+        # Seconds the last frame spent in MediaPipe (for the node's timing report).
+        self.last_inference_s = 0.0
         # Check the filter name now, not at the first person in front of the camera.
         self._probe()
 
@@ -64,15 +69,19 @@ class SkeletalPipeline:
         return dict(self.arms.counts) if self.arms else {
             "frames": 0, "tracked": 0, "clamped": 0, "speed_limited": 0, "refused": 0}
 
-    def process(self, bgr, t, depth=None, depth_scale=None, intrinsics=None):
-        """Run one frame taken at time ``t`` (s). ``depth`` None selects world mode."""
+    def process(self, bgr, t, depth=None, depth_scale=None, intrinsics=None, order="bgr"):
+        """Run one frame taken at time ``t`` (s). ``depth`` None selects world mode.
+
+        ``order`` "rgb" when ``bgr`` is really RGB (a ROS rgb8 image: no conversion needed).
+        """
         arms = self.arms or self._new_arms(self.rate_hz or 15.0)
         mode = "world" if depth is None else "depth"
         problem = None
         if depth is not None:
             if depth.ndim != 2 or depth.shape[:2] != bgr.shape[:2]:
                 problem = depth_problem(depth, bgr.shape)
-        pose = None if problem else self.estimator.process(bgr)
+        pose = None if problem else self.estimator.process(bgr, order)
+        self.last_inference_s = 0.0 if problem else self.estimator.last_s
         points = None
         if pose is not None:
             if depth is None:

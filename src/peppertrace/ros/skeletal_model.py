@@ -18,9 +18,9 @@ import time
 from collections import deque
 from pathlib import Path
 
+import cv2
 import numpy as np
 import rospy
-from cv_bridge import CvBridge, CvBridgeError
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, SetBoolResponse
@@ -32,6 +32,13 @@ from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scal
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 
 COMPONENT = "Skeletal Model"
+# Colour encodings taken: channels, and how to reach an order MediaPipe or OpenCV reads
+# without a copy where there is one (rgb8 is what a RealSense publishes, MediaPipe's own).
+COLOR_ENCODINGS = {"bgr8": (3, None, "bgr"), "rgb8": (3, None, "rgb"),
+                   "bgra8": (4, cv2.COLOR_BGRA2BGR, "bgr"), "rgba8": (4, cv2.COLOR_RGBA2RGB, "rgb"),
+                   "mono8": (1, cv2.COLOR_GRAY2RGB, "rgb")}
+DEPTH_DTYPES = {"16UC1": np.uint16, "mono16": np.uint16, "32FC1": np.float32}
+TIMING_STAGES = ("transport", "wait", "convert", "inference", "rest", "publish", "frame")
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
 
@@ -43,6 +50,33 @@ def load_node_config(path, overrides):
                            source=f"{path} with ROS parameters {sorted(overrides)}")
         cfg = skeletal_config.from_dict(cfg, source=str(path))
     return cfg
+
+
+def image_view(msg, dtype, channels):
+    """The pixels of a sensor_msgs/Image as a numpy view of ``msg.data`` (no copy).
+
+    cv_bridge would copy (and convert) every frame; a view costs nothing, and the pixels
+    are copied once, by whoever needs them in another form. Rows padded past the width
+    (``step``) stay a strided view. ValueError names a message whose fields disagree.
+    """
+    dtype = np.dtype(dtype)
+    h, w = int(msg.height), int(msg.width)
+    row = w * channels * dtype.itemsize
+    step = int(msg.step) or row
+    data = msg.data
+    if isinstance(data, str):
+        data = data.encode("latin-1")
+    elif not isinstance(data, (bytes, bytearray, memoryview)):
+        data = np.asarray(data, np.uint8).tobytes()
+    if h <= 0 or w <= 0 or step < row or len(data) < step * h:
+        raise ValueError(f"{msg.encoding} image {w}x{h} with step {msg.step} needs "
+                         f"{max(step, row) * h} bytes, message has {len(data)}")
+    rows = np.frombuffer(data, np.uint8, count=step * h).reshape(h, step)[:, :row]
+    big = bool(msg.is_bigendian)
+    arr = rows.view(dtype.newbyteorder(">" if big else "<"))
+    if dtype.itemsize > 1 and big != (sys.byteorder == "big"):
+        arr = arr.astype(dtype)
+    return arr.reshape((h, w, channels) if channels > 1 else (h, w))
 
 
 def parse_filter_command(text):
@@ -57,8 +91,7 @@ class SkeletalModelNode:
     def __init__(self, cfg, pipeline=None):
         from ..skeletal import SkeletalPipeline  # MediaPipe: slow import, after config checks
         self.cfg = cfg
-        self.bridge = CvBridge()
-        self.pipeline = pipeline or SkeletalPipeline(cfg)
+        self.pipeline = pipeline or SkeletalPipeline(cfg, adaptive_threads=True)
         self.valid_filters = self.pipeline.filter_names()
         self._cond = threading.Condition()
         self._slot = None
@@ -84,6 +117,7 @@ class SkeletalModelNode:
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
                       "untracked": 0, "bad_frames": 0}
         self._latency = deque(maxlen=300)
+        self._timing = deque(maxlen=300)
         self._started = time.monotonic()
 
         c = cfg
@@ -96,24 +130,28 @@ class SkeletalModelNode:
         self.pub_status = rospy.Publisher(c["status_topic"], String, queue_size=1, latch=True)
 
         import message_filters
-        self.sub_color = message_filters.Subscriber(c["color_image_topic"], Image, queue_size=2,
-                                                    buff_size=2 ** 24)
-        self.sub_depth = message_filters.Subscriber(c["depth_image_topic"], Image, queue_size=2,
-                                                    buff_size=2 ** 24)
+        # buff_size above one frame: rospy reads a message in fewer, larger recv calls.
+        # tcp_nodelay: without it Nagle's algorithm can hold a frame's last segment until
+        # the previous one is acknowledged (a delayed ACK: tens of ms of latency).
+        image_opts = {"queue_size": 2, "buff_size": 2 ** 24, "tcp_nodelay": True}
+        self.sub_color = message_filters.Subscriber(c["color_image_topic"], Image, **image_opts)
+        self.sub_depth = message_filters.Subscriber(c["depth_image_topic"], Image, **image_opts)
         self.sync = message_filters.ApproximateTimeSynchronizer(
             [self.sub_color, self.sub_depth], queue_size=5, slop=c["sync_slop"])
         self.sync.registerCallback(self._on_pair)
         self.sub_color.registerCallback(self._on_color)
         self.sub_depth.registerCallback(self._on_depth)
         self.sub_info = rospy.Subscriber(c["camera_info_topic"], CameraInfo, self._on_info,
-                                         queue_size=1)
+                                         queue_size=1, tcp_nodelay=True)
         self.sub_cmd = rospy.Subscriber(c["gui_commands_topic"], String, self._on_command,
                                         queue_size=10)
         self.srv = rospy.Service(c["enable_service"], SetBool, self._on_enable)
         self.worker = threading.Thread(target=self._work, name="skeletal_inference", daemon=True)
         self.worker.start()
+        busy = " (one while the cores are busy)"
         self.log("INFO", f"ready: model {self.pipeline.estimator.model} on "
-                         f"{self.pipeline.estimator.threads} inference thread(s), filter "
+                         f"{self.pipeline.estimator.threads} inference thread(s)"
+                         f"{busy if self.pipeline.estimator.chooser else ''}, filter "
                          f"{self.pipeline.filter_name}, "
                          f"{'enabled' if self._enabled else 'idle until enabled'}")
 
@@ -150,14 +188,14 @@ class SkeletalModelNode:
         waited = (now - (self._last_depth_wall or self._first_color_wall) >= self.cfg["depth_wait_s"]
                   or (self._last_depth_wall is None and self._colors_since_depth > 5))
         if not depth_fresh and waited:
-            self._offer(("world", msg, None))
+            self._offer(("world", msg, None, now))
 
     def _on_depth(self, msg):
         self._last_depth_wall = time.monotonic()
         self._colors_since_depth = 0
 
     def _on_pair(self, color, depth):
-        self._offer(("depth", color, depth))
+        self._offer(("depth", color, depth, time.monotonic()))
 
     def _offer(self, item):
         with self._cond:
@@ -251,20 +289,23 @@ class SkeletalModelNode:
             return scale_intrinsics(base, size, (width, height))
         return base
 
-    def _to_bgr(self, msg):
-        if msg.encoding not in ("bgr8", "rgb8", "bgra8", "rgba8", "mono8"):
+    def _to_color(self, msg):
+        """(H, W, 3) uint8 pixels and their order ("bgr" or "rgb"), or (None, None)."""
+        if msg.encoding not in COLOR_ENCODINGS:
             self.report_once("color_encoding", f"colour image encoding {msg.encoding!r} is not "
                                                f"supported: publish bgr8 or rgb8")
-            return None
-        return self.bridge.imgmsg_to_cv2(msg, "bgr8")
+            return None, None
+        channels, code, order = COLOR_ENCODINGS[msg.encoding]
+        img = image_view(msg, np.uint8, channels)
+        return (img if code is None else cv2.cvtColor(img, code)), order
 
     def _to_depth(self, msg, shape):
         scale = depth_scale_for_encoding(msg.encoding)
-        if scale is None:
+        if scale is None or msg.encoding not in DEPTH_DTYPES:
             self.report_once("depth_encoding", f"depth image encoding {msg.encoding!r} is not "
                                                f"supported: publish 16UC1 (mm) or 32FC1 (m)")
             return None, None
-        depth = self.bridge.imgmsg_to_cv2(msg, "passthrough")
+        depth = image_view(msg, DEPTH_DTYPES[msg.encoding], 1)
         if depth.shape[:2] != shape[:2]:
             self.report_once("depth_size", f"depth {depth.shape[1]}x{depth.shape[0]} and colour "
                                            f"{shape[1]}x{shape[0]} differ: align depth to colour "
@@ -281,27 +322,40 @@ class SkeletalModelNode:
                 self.log("INFO", f"mode world: no depth on {self.cfg['depth_image_topic']} for "
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
-    def _process(self, mode, color, depth_msg):
+    def _process(self, mode, color, depth_msg, received):
+        t_start = time.monotonic()
         try:
-            bgr = self._to_bgr(color)
-            if bgr is None:
+            img, order = self._to_color(color)
+            if img is None:
                 return
             depth = scale = None
             if depth_msg is not None:
-                depth, scale = self._to_depth(depth_msg, bgr.shape)
+                depth, scale = self._to_depth(depth_msg, img.shape)
                 if depth is None:
                     return
-        except CvBridgeError as exc:
-            self.report_once("bridge", f"image could not be converted ({exc})")
+        except ValueError as exc:
+            self.report_once("image_size", f"image could not be read ({exc})")
             return
+        t_converted = time.monotonic()
         self._set_mode(mode)
         stamp = color.header.stamp.to_sec() or rospy.get_time()
-        intr = self._intrinsics(bgr.shape[1], bgr.shape[0]) if depth is not None else None
-        res = self.pipeline.process(bgr, stamp, depth, scale, intr)
+        intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
+        res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
+        t_processed = time.monotonic()
         self.stats["processed"] += 1
         with self._feed_lock:
-            self._feed = (bgr, res.pose, res.tracked)
+            self._feed = (img, order, res.pose, res.tracked, color.header)
             self._feed_seq += 1
+        self._handle_result(res, color.header.stamp)
+        t_end = time.monotonic()
+        # Seconds per stage; "transport" is camera stamp -> our callback (same clock only).
+        transport = rospy.get_time() - (t_end - received) - stamp
+        inference = self.pipeline.last_inference_s
+        self._timing.append((transport, t_start - received, t_converted - t_start, inference,
+                             t_processed - t_converted - inference, t_end - t_processed,
+                             t_end - received))
+
+    def _handle_result(self, res, stamp):
         if res.problem:
             self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
         if res.command is None:
@@ -311,7 +365,7 @@ class SkeletalModelNode:
                 why = "nobody in view" if res.pose is None else "an arm or hip landmark is missing"
                 self.event("person_lost", f"person lost ({why}): holding the last command")
             return
-        self.publish_command(res.command, color.header.stamp)
+        self.publish_command(res.command, stamp)
         if self._person is not True:
             self._person = True
             self.event("person_found", "person found: imitating")
@@ -337,9 +391,19 @@ class SkeletalModelNode:
         self._latency.append(rospy.get_time() - stamp.to_sec())
 
     # --- main loop: feed, watchdog, status ----------------------------------------------------
+    def timing(self):
+        """Per stage [p50, p95] in ms over the last frames (TIMING_STAGES), or None."""
+        if not self._timing:
+            return None
+        t = np.array(self._timing) * 1000.0
+        p = np.percentile(t, [50, 95], axis=0)
+        return {name: [round(float(p[0, i]), 2), round(float(p[1, i]), 2)]
+                for i, name in enumerate(TIMING_STAGES)}
+
     def status(self):
         lat = np.array(self._latency) if self._latency else None
         counts = self.pipeline.counts
+        est = self.pipeline.estimator
         return {**self.stats, "enabled": self._enabled, "mode": self._mode,
                 "filter": self.pipeline.filter_name, "filtered_frames": counts["tracked"],
                 "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
@@ -347,6 +411,8 @@ class SkeletalModelNode:
                 "camera_ok": self._camera_ok, "frame_rate": self.frame_rate(),
                 "latency_p50_s": float(np.percentile(lat, 50)) if lat is not None else None,
                 "latency_p95_s": float(np.percentile(lat, 95)) if lat is not None else None,
+                "timing_ms": self.timing(), "inference_threads": est.threads,
+                "thread_switches": est.chooser.switches if est.chooser else 0,
                 "reported": sorted(self._reported)}
 
     def spin_once(self):
@@ -358,12 +424,19 @@ class SkeletalModelNode:
         with self._feed_lock:
             if self._feed is None or self._feed_seq == self._feed_sent:
                 return
-            bgr, pose, tracked = self._feed
+            img, order, pose, tracked, header = self._feed
             self._feed_sent = self._feed_seq
         if not self._enabled or self.pub_feed.get_num_connections() == 0:
             return
-        img = draw_skeleton(bgr, pose, self.cfg["min_visibility"], tracked)
-        self.pub_feed.publish(self.bridge.cv2_to_imgmsg(img, "bgr8"))
+        # Only here, at the feed's rate and only with a viewer, is the frame copied for drawing.
+        if order == "bgr":
+            bgr = draw_skeleton(img, pose, self.cfg["min_visibility"], tracked)
+        else:
+            bgr = draw_skeleton(cv2.cvtColor(img, cv2.COLOR_RGB2BGR), pose,
+                                self.cfg["min_visibility"], tracked, copy=False)
+        msg = Image(header=header, height=bgr.shape[0], width=bgr.shape[1], encoding="bgr8",
+                    is_bigendian=0, step=bgr.shape[1] * 3, data=bgr.tobytes())
+        self.pub_feed.publish(msg)
 
     def _watch_camera(self):
         last = self._last_color_wall
