@@ -115,7 +115,7 @@ class SkeletalModelNode:
         self._info_intrinsics = None
         self._info_size = None
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
-                      "untracked": 0, "bad_frames": 0}
+                      "untracked": 0, "bad_frames": 0, "work_s": 0.0, "inference_s": 0.0}
         self._latency = deque(maxlen=300)
         self._timing = deque(maxlen=300)
         self._started = time.monotonic()
@@ -351,6 +351,9 @@ class SkeletalModelNode:
         # Seconds per stage; "transport" is camera stamp -> our callback (same clock only).
         transport = rospy.get_time() - (t_end - received) - stamp
         inference = self.pipeline.last_inference_s
+        # Running totals: a benchmark divides their change by the change of "processed".
+        self.stats["work_s"] += t_end - t_start
+        self.stats["inference_s"] += inference
         self._timing.append((transport, t_start - received, t_converted - t_start, inference,
                              t_processed - t_converted - inference, t_end - t_processed,
                              t_end - received))
@@ -392,13 +395,14 @@ class SkeletalModelNode:
 
     # --- main loop: feed, watchdog, status ----------------------------------------------------
     def timing(self):
-        """Per stage [p50, p95] in ms over the last frames (TIMING_STAGES), or None."""
+        """Per stage {p50, p95, mean} in ms over the last frames (TIMING_STAGES), or None."""
         if not self._timing:
             return None
         t = np.array(self._timing) * 1000.0
         p = np.percentile(t, [50, 95], axis=0)
-        return {name: [round(float(p[0, i]), 2), round(float(p[1, i]), 2)]
-                for i, name in enumerate(TIMING_STAGES)}
+        m = t.mean(axis=0)
+        return {name: {"p50": round(float(p[0, i]), 2), "p95": round(float(p[1, i]), 2),
+                       "mean": round(float(m[i]), 2)} for i, name in enumerate(TIMING_STAGES)}
 
     def status(self):
         lat = np.array(self._latency) if self._latency else None
