@@ -25,7 +25,7 @@ status_topic: /skeletal_model/status
 start_enabled: false          # the statechart's Demonstrating state enables it
 sync_slop: 0.05               # s between a colour and a depth stamp of one pair
 model: full                   # lite, full or heavy
-inference_threads: null       # null: every core this process may use
+inference_threads: null       # null: up to every usable core, one while they are busy
 min_detection_confidence: 0.5
 min_tracking_confidence: 0.5
 min_visibility: 0.5

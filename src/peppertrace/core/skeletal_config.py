@@ -70,7 +70,8 @@ SCHEMA = {
     "sync_slop": (float, 0.05, "seconds a colour and a depth stamp may differ to pair", positive),
     "model": (str, "full", "MediaPipe pose landmark model: lite, full or heavy", one_of(*MODELS)),
     "inference_threads": ((int, type(None)), None,
-                          "XNNPACK inference threads; null = every core this process may use",
+                          "XNNPACK inference threads; null = up to every usable core, one while "
+                          "the cores are busy (live node; offline uses every usable core)",
                           _threads_check),
     "min_detection_confidence": (float, 0.5, "MediaPipe person detection threshold",
                                  lambda v: None if 0 <= v <= 1 else "must be in [0, 1]"),
