@@ -2,13 +2,16 @@
 gui_system_logs_topic: /gui/system_logs
 gui_commands_topic: /gui/commands
 skeletal_model_feed_topic: /mediapipe/image_feed
+skeletal_model_status_topic: /skeletal_model/status
 joint_angles_topic: /peppertrace/joint_angles
 joint_states_topic: /joint_states
 state_topic: /peppertrace/state
 demos_topic: /peppertrace/demos
-# Where BROWSE opens: keep it equal to demonstration_recorder's data_dir.
-data_dir: ~/peppertrace_data
-robot_ip: 127.0.0.1
+# Where BROWSE opens: keep it equal to demonstration_recorder's data_dir
+# (launch arg data_dir:=... overrides both).
+data_dir: ~/peppertrace_demos
+# Shown at start (launch args robot_ip:=..., robot_port:=...); sim is the simulated Pepper.
+robot_ip: sim
 robot_port: 9559
 plot_window_s: 10.0
 redraw_hz: 30.0
@@ -18,7 +21,7 @@ log_max_lines: 2000
 record_kinds: [estimated_angles, measured_angles, camera, skeleton_feed]
 record_default: [estimated_angles, measured_angles]
 default_filter: none
-# Qt key sequences for the buttons (shown in their text).
+# Qt key sequences for the buttons (shown in their text); buttons not named keep the default.
 button_shortcuts:
   connect: Ctrl+K
   disconnect: Ctrl+Shift+K
@@ -34,10 +37,17 @@ button_shortcuts:
   replay_demo: Ctrl+P
   rename_demo: F2
   delete_demo: Del
-# The recorder's keyboard and pedal bindings, also active while the window has focus.
+  filter_1: Alt+1
+  filter_2: Alt+2
+  filter_3: Alt+3
+  filter_4: Alt+4
+  filter_5: Alt+5
+  filter_6: Alt+6
+# The recorder's keyboard bindings (its inputs.keyboard.bindings: same key names, same
+# commands), also active while the window has the focus. The pedal is read by the recorder.
 key_bindings:
-  TOGGLE_RECORD: [Space, PgDown]
-  TOGGLE_DEMONSTRATE: [D, PgUp]
-  REPLAY_LAST: [R]
-  STOP_ALL: [Escape]
+  space: TOGGLE_RECORD
+  d: TOGGLE_DEMONSTRATE
+  r: REPLAY_LAST
+  esc: STOP_ALL
 window_size: [1600, 980]

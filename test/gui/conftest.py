@@ -27,6 +27,7 @@ def gui_config(tmp_path, gui_overrides):
         "gui_system_logs_topic": p + "/gui/system_logs",
         "gui_commands_topic": p + "/gui/commands",
         "skeletal_model_feed_topic": p + "/mediapipe/image_feed",
+        "skeletal_model_status_topic": p + "/skeletal_model/status",
         "joint_angles_topic": p + "/peppertrace/joint_angles",
         "joint_states_topic": p + "/joint_states",
         "state_topic": p + "/peppertrace/state",

@@ -13,24 +13,32 @@ pytestmark = [pytest.mark.gui, pytest.mark.ros]
 
 def node_env(roscore, tmp_path):
     env = dict(roscore)
-    env.update({"QT_QPA_PLATFORM": "offscreen", "PEPPERTRACE_PYTHON": sys.executable,
-                "PYTHONPATH": str(REPO / "src"), "HOME": str(tmp_path)})
+    # No PYTHONPATH and no launch-prefix: nodes/_bootstrap.py finds the sources and a python
+    # with rospy, whichever python3 is first on PATH.
+    env.pop("PYTHONPATH", None)
+    env.update({"QT_QPA_PLATFORM": "offscreen", "HOME": str(tmp_path)})
     return env
 
 
-def test_unit_test_launch_presses_every_button(roscore, tmp_path):
+@pytest.mark.parametrize("args, connect, data_dir", [
+    ([], "CONNECT,sim,9559", "{home}/peppertrace_demos"),
+    (["robot_ip:=172.29.111.230", "robot_port:=5995", "data_dir:={home}/my_demos"],
+     "CONNECT,172.29.111.230,5995", "{home}/my_demos"),
+], ids=["config", "launch-args"])
+def test_unit_test_launch_presses_every_button(roscore, tmp_path, args, connect, data_dir):
+    home = str(tmp_path)
     out = subprocess.run(
         ["roslaunch", str(REPO / "launch" / "demonstration_gui.launch"), "unit_test:=true",
-         "step_s:=0.25"],
+         "step_s:=0.25", *[a.format(home=home) for a in args]],
         env=node_env(roscore, tmp_path), capture_output=True, text=True, timeout=90)
     log = out.stdout + out.stderr
     for name in ("CONNECT", "DISCONNECT", "START_DEMONSTRATE", "STOP_DEMONSTRATE",
                  "START_RECORD", "STOP_RECORD", "START_REPLAY", "STOP_REPLAY", "BROWSE",
                  "CLEAR"):
         assert f"Testing {name} button..." in log
-    assert "Publishing on /gui/commands: CONNECT,127.0.0.1,9559" in log
+    assert f"Publishing on /gui/commands: {connect}\n" in log, log[-3000:]
     assert "Publishing on /gui/commands: RECORD[estimated_angles,measured_angles]" in log
-    assert "File dialog opened in" in log
+    assert f"File dialog opened in {data_dir.format(home=home)};" in log
     assert "All tests completed." in log, log[-3000:]
     assert "Unit test failed" not in log and "Traceback" not in log
     assert "process has finished cleanly" in log
@@ -69,4 +77,13 @@ def test_bad_config_is_refused_with_a_message(roscore, tmp_path):
          f"_config:={bad}"],
         env=node_env(roscore, tmp_path), capture_output=True, text=True, timeout=30)
     assert out.returncode == 2
-    assert "'redraw_hz' must be float" in out.stdout + out.stderr
+    assert "key 'redraw_hz' must be a number" in out.stdout + out.stderr
+
+
+def test_bad_port_argument_is_refused_with_a_message(roscore, tmp_path):
+    out = subprocess.run(
+        [sys.executable, str(REPO / "nodes" / "demonstration_gui"), "__name:=gui_bad_port",
+         "_robot_port:=95x9"],
+        env=node_env(roscore, tmp_path), capture_output=True, text=True, timeout=30)
+    assert out.returncode == 2
+    assert "robot_port:=95x9 is not a port" in out.stdout + out.stderr

@@ -13,14 +13,17 @@ from std_msgs.msg import String
 
 from conftest import allow_all
 from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
-from peppertrace.gui import model
+from peppertrace.gui import model, sample
 
 pytestmark = [pytest.mark.gui, pytest.mark.ros]
 
-DEMOS = [{"name": "demo_1", "date": "2025-01-06 10:12", "duration_s": 12.5,
-          "kinds": ["estimated_angles", "measured_angles"], "bags": ["/d/demo_1/a.bag"]},
-         {"name": "wave", "date": "2025-01-06 10:20", "duration_s": 75.0,
-          "kinds": ["camera"], "bags": ["/d/wave/a.bag"]}]
+
+@pytest.fixture(scope="module")
+def demos_json(tmp_path_factory):
+    """/peppertrace/demos as the recorder makes it, from real bags (sample.write_demo_bags):
+    point_left/demo_1, wave_hello/demo_1 (12.4 s), wave_hello/demo_2 (75.2 s) and
+    wave_hello/demo_3, still being written."""
+    return sample.write_demo_bags(tmp_path_factory.mktemp("library"))
 
 
 def enable_all(window, publisher, qtbot, **refused):
@@ -53,6 +56,7 @@ def test_every_button_publishes_its_command(window, commands, publisher, qtbot, 
         (w.stop_record_button, ["STOP_RECORD"]),
         (w.stop_replay_button, ["STOP_REPLAY"]),
         (w.filter_buttons["butterworth"], ["FILTER,butterworth"]),
+        (w.filter_buttons["biological"], ["FILTER,biological"]),
         (w.filter_buttons["one_euro"], ["FILTER,one_euro"]),
         (w.library.refresh_button, ["LIST_DEMOS"]),
     ]
@@ -103,27 +107,38 @@ def test_bad_input_is_explained_not_sent(window, commands, publisher, qtbot):
     assert all(line.startswith("[WARN]") for line in lines)
 
 
-def test_demo_library_replay_rename_delete(window, commands, publisher, qtbot, monkeypatch):
+def test_demo_library_replay_rename_delete(window, commands, publisher, qtbot, monkeypatch,
+                                          demos_json):
     w = window
     enable_all(w, publisher, qtbot)
     lib = w.library
     assert not lib.replay_button.isEnabled()
-    assert "select a demo" in lib.replay_button.toolTip()
+    assert "select a recording" in lib.replay_button.toolTip()
     pub = publisher("demos_topic", String, latch=True)
-    pub.publish(String(data=json.dumps(DEMOS)))
-    qtbot.waitUntil(lambda: lib.table.rowCount() == 2, timeout=5000)
-    assert lib.table.item(1, 2).text() == "1 min 15.0 s"
-    assert lib.table.item(0, 3).text() == "estimated_angles, measured_angles"
-    assert lib.select("demo_1")
-    assert lib.replay_button.isEnabled()
+    pub.publish(String(data=demos_json))
+    qtbot.waitUntil(lambda: lib.table.rowCount() == 4, timeout=5000)
+    cells = [[lib.table.item(r, c).text() for c in range(5)] for r in range(4)]
+    assert [row[:2] for row in cells] == [["point_left", "1"], ["wave_hello", "1"],
+                                          ["wave_hello", "2"], ["wave_hello", "3"]]
+    assert [row[3] for row in cells] == ["8.4 s", "12.4 s", "1 min 15.2 s", "recording..."]
+    assert cells[2][4] == "estimated_angles, measured_angles"
+    assert cells[0][2].startswith("2025-01-06 ")
+    assert "demo_2_joint_states.bag" in lib.table.item(2, 0).toolTip()
 
+    # The recording being written can be neither replayed nor its demo renamed.
+    assert lib.select("wave_hello/demo_3")
+    assert not lib.replay_button.isEnabled()
+    assert "still being recorded" in lib.replay_button.toolTip()
+
+    assert lib.select("wave_hello/demo_2")
+    assert lib.replay_button.isEnabled()
     lib.replay_button.click()
-    expect(qtbot, commands, "START_REPLAY,demo_1")
+    expect(qtbot, commands, "START_REPLAY,wave_hello/demo_2")
 
     monkeypatch.setattr(QInputDialog, "getText",
                         staticmethod(lambda *a, **k: ("wave_2", True)))
     lib.rename_button.click()
-    expect(qtbot, commands, "RENAME_DEMO,demo_1,wave_2")
+    expect(qtbot, commands, "RENAME_DEMO,wave_hello,wave_2")
 
     answers = iter([QMessageBox.No, QMessageBox.Yes])
     asked = []
@@ -134,8 +149,16 @@ def test_demo_library_replay_rename_delete(window, commands, publisher, qtbot, m
     monkeypatch.setattr(QMessageBox, "question", staticmethod(question))
     lib.delete_button.click()  # answered No: nothing is sent
     lib.delete_button.click()
-    expect(qtbot, commands, "DELETE_DEMO,demo_1")
-    assert len(asked) == 2 and "demo_1" in asked[0]
+    expect(qtbot, commands, "DELETE_DEMO,wave_hello")
+    assert len(asked) == 2 and "'wave_hello' and its 3 recording(s)" in asked[0]
+
+    # A new listing keeps the selection; a bad one is reported and keeps the table.
+    pub.publish(String(data=demos_json))
+    qtbot.wait(200)
+    assert lib.selected().ref == "wave_hello/demo_2"
+    pub.publish(String(data='[{"name": "old_format", "bags": []}]'))
+    qtbot.waitUntil(lambda: any("recordings" in x for x in w.log_view.lines()), timeout=5000)
+    assert lib.table.rowCount() == 4
 
 
 # Every shortcut: (key, modifiers) -> expected commands; buttons' keys come from the config.
@@ -149,17 +172,16 @@ SHORTCUTS = [
     ((Qt.Key_F7, Qt.ShiftModifier), ["STOP_REPLAY"]),
     ((Qt.Key_F9, Qt.NoModifier), ["LIST_DEMOS"]),
     ((Qt.Key_2, Qt.AltModifier), ["FILTER,mean"]),
+    # The recorder's keyboard bindings (peppertrace.inputs.keyboard defaults).
     ((Qt.Key_Space, Qt.NoModifier), ["TOGGLE_RECORD"]),
-    ((Qt.Key_PageDown, Qt.NoModifier), ["TOGGLE_RECORD"]),
     ((Qt.Key_D, Qt.NoModifier), ["TOGGLE_DEMONSTRATE"]),
-    ((Qt.Key_PageUp, Qt.NoModifier), ["TOGGLE_DEMONSTRATE"]),
     ((Qt.Key_R, Qt.NoModifier), ["REPLAY_LAST"]),
     ((Qt.Key_Escape, Qt.NoModifier), ["STOP_ALL"]),
 ]
 
 
 def test_every_shortcut_publishes_its_command(window, commands, publisher, qtbot,
-                                               monkeypatch):
+                                               monkeypatch, demos_json):
     w = window
     enable_all(w, publisher, qtbot)
     w.setFocus()
@@ -181,18 +203,18 @@ def test_every_shortcut_publishes_its_command(window, commands, publisher, qtbot
     qtbot.waitUntil(lambda: w.log_view.lines() == [], timeout=3000)
 
     pub = publisher("demos_topic", String, latch=True)
-    pub.publish(String(data=json.dumps(DEMOS)))
-    qtbot.waitUntil(lambda: w.library.table.rowCount() == 2, timeout=5000)
-    w.library.select("wave")
+    pub.publish(String(data=demos_json))
+    qtbot.waitUntil(lambda: w.library.table.rowCount() == 4, timeout=5000)
+    w.library.select("point_left")
     QTest.keyClick(w, Qt.Key_P, Qt.ControlModifier)
-    expect(qtbot, commands, "START_REPLAY,wave")
+    expect(qtbot, commands, "START_REPLAY,point_left/demo_1")
     monkeypatch.setattr(QInputDialog, "getText", staticmethod(lambda *a, **k: ("w2", True)))
     QTest.keyClick(w, Qt.Key_F2)
-    expect(qtbot, commands, "RENAME_DEMO,wave,w2")
+    expect(qtbot, commands, "RENAME_DEMO,point_left,w2")
     monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a: QMessageBox.Yes))
     w.setFocus()
     QTest.keyClick(w, Qt.Key_Delete)
-    expect(qtbot, commands, "DELETE_DEMO,wave")
+    expect(qtbot, commands, "DELETE_DEMO,point_left")
 
     # Typing in a text field types; it does not fire the single-key bindings.
     w.name_edit.setFocus()
@@ -223,23 +245,71 @@ def test_state_gates_buttons_and_shows_why(window, commands, publisher, qtbot):
     qtbot.wait(300)
     assert commands.snapshot() == []
 
-    pub.publish(String(data=json.dumps({
-        "states": ["Robot_Connected_Demonstrating", "Logger_Recording", "Camera_OK",
-                   "Skeleton_PersonFound", "Player_Stopped"],
-        "allowed": {"START_RECORD": "already recording", "STOP_RECORD": None,
-                    "CONNECT": "already connected: press DISCONNECT first", "FILTER": None},
-        "filter": "biological"})))
+    # The real statechart's state, with the recorder's "camera" key and a "filter" key.
+    state, _ = sample.chart_session()
+    data = json.loads(state)
+    data["filter"] = "biological"
+    pub.publish(String(data=json.dumps(data)))
     qtbot.waitUntil(lambda: w.stop_record_button.isEnabled(), timeout=5000)
     assert not w.connect_button.isEnabled()
-    assert w.connect_button.toolTip().startswith("already connected")
-    assert w.lights["recording"].colour == model.OK
-    assert w.lights["camera"].colour == model.OK
-    assert w.lights["skeletal_model"].colour == model.OK
+    assert w.connect_button.toolTip().startswith("cannot connect to the robot while")
+    assert not w.start_record_button.isEnabled()
+    assert not w.start_demonstrate_button.isEnabled()
+    assert w.stop_demonstrate_button.isEnabled()
+    assert not w.library.delete_button.isEnabled()  # refused while recording
+    assert "while Recording" in w.library.delete_button.toolTip()
+    assert {k: light.colour for k, light in w.lights.items()} == {
+        "robot": model.OK, "camera": model.OK, "skeletal_model": model.OK,
+        "recording": model.OK, "replay": model.OFF}
+    assert w.lights["skeletal_model"].toolTip() == "Skeletal model: tracking a person"
     assert w.filter_buttons["biological"].isChecked()
+
+    # The chart after the camera is lost: both lights say so.
+    state, _ = sample.chart_session(sample.SESSION + [("camera_lost", {})], camera="no frames")
+    pub.publish(String(data=state))
+    qtbot.waitUntil(lambda: w.lights["camera"].colour == model.ERROR, timeout=5000)
+    assert w.lights["skeletal_model"].colour == model.ERROR
+    assert "Robot_Connected_Demonstrating_CameraLost" in w.statusBar().currentMessage()
 
     pub.publish(String(data="{not json"))
     qtbot.waitUntil(lambda: any("not JSON" in x for x in w.log_view.lines()), timeout=5000)
     assert w.stop_record_button.isEnabled()  # a bad message keeps the last good state
+
+
+def test_filter_follows_the_skeletal_models_status(window, commands, publisher, qtbot):
+    w = window
+    assert w.filter_buttons["none"].isChecked()  # default_filter until someone says
+    status = publisher("skeletal_model_status_topic", String, latch=True)
+    # The keys of ros/skeletal_model.py's status(); only "filter" matters here.
+    status.publish(String(data=json.dumps({"enabled": True, "mode": "tracking",
+                                           "filter": "butterworth", "person": True,
+                                           "camera_ok": True, "published": 12})))
+    qtbot.waitUntil(lambda: w.filter_buttons["butterworth"].isChecked(), timeout=5000)
+    assert w.current_filter == "butterworth"
+    status.publish(String(data=json.dumps({"filter": "no_such_filter"})))
+    status.publish(String(data="not json"))
+    status.publish(String(data=json.dumps({"filter": "one_euro"})))
+    qtbot.waitUntil(lambda: w.filter_buttons["one_euro"].isChecked(), timeout=5000)
+    qtbot.wait(100)
+    assert commands.snapshot() == []  # showing the filter in use sends nothing
+
+
+@pytest.mark.parametrize("gui_overrides", [
+    {"key_bindings": {"x": "STOP_ALL", "f8": "TOGGLE_RECORD", "D": "TOGGLE_DEMONSTRATE"}}])
+def test_key_bindings_come_from_the_recorders_format(window, commands, publisher, qtbot):
+    w = window
+    enable_all(w, publisher, qtbot)
+    assert "x: stop all" in w.keys_label.text()
+    for (key, mods), wanted in [((Qt.Key_X, Qt.NoModifier), ["STOP_ALL"]),
+                                ((Qt.Key_F8, Qt.NoModifier), ["TOGGLE_RECORD"]),
+                                ((Qt.Key_D, Qt.ShiftModifier), ["TOGGLE_DEMONSTRATE"])]:
+        QTest.keyClick(w, key, mods)
+        expect(qtbot, commands, *wanted)
+    # The defaults are replaced, as in the recorder: Space and a plain d do nothing now.
+    QTest.keyClick(w, Qt.Key_Space)
+    QTest.keyClick(w, Qt.Key_D)
+    qtbot.wait(300)
+    assert commands.snapshot() == []
 
 
 def test_system_logs_appear_coloured(window, publisher, qtbot):

@@ -1,12 +1,17 @@
-"""The demonstration GUI's configuration: one schema (key -> (type, default, description)).
+"""The demonstration GUI's configuration: one schema for `peppertrace.core.config`.
 
-`load_gui_config` is a small local loader; when `peppertrace.core.config.load_config(path,
-schema)` lands, `load_gui_config` becomes a call to it with SCHEMA.
+`load_gui_config(path)` is `core.config.load_config(path, SCHEMA)` plus what a schema cannot
+say: button shortcuts are merged over the defaults (a file names only the ones it changes),
+the record check boxes must include the ones ticked at start, and data_dir is expanded.
 """
 import os
-from pathlib import Path
 
-import yaml
+from peppertrace.core.config import (ConfigError, check_config, describe as describe_schema,
+                                     load_config, positive, ros_name)
+from peppertrace.core.record_topics import KINDS
+from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
+
+__all__ = ["ConfigError", "SCHEMA", "check", "load_gui_config", "describe"]
 
 DEFAULT_BUTTON_SHORTCUTS = {
     "connect": "Ctrl+K", "disconnect": "Ctrl+Shift+K",
@@ -18,85 +23,92 @@ DEFAULT_BUTTON_SHORTCUTS = {
     "filter_1": "Alt+1", "filter_2": "Alt+2", "filter_3": "Alt+3", "filter_4": "Alt+4",
     "filter_5": "Alt+5", "filter_6": "Alt+6",
 }
-# The recorder's keyboard and pedal bindings (most pedals send ordinary key presses), so they
-# also work while the window has the keyboard focus.
-DEFAULT_KEY_BINDINGS = {
-    "TOGGLE_RECORD": ["Space", "PgDown"],
-    "TOGGLE_DEMONSTRATE": ["D", "PgUp"],
-    "REPLAY_LAST": ["R"],
-    "STOP_ALL": ["Escape"],
-}
+
+
+def _shortcuts(value):
+    unknown = sorted(set(value) - set(DEFAULT_BUTTON_SHORTCUTS))
+    if unknown:
+        return (f"unknown button(s) {unknown}: name one of "
+                f"{', '.join(DEFAULT_BUTTON_SHORTCUTS)}")
+    bad = [k for k, v in value.items() if not isinstance(v, str)]
+    return f"shortcuts of {bad} must be key sequences like 'Ctrl+K'" if bad else None
+
+
+def _key_bindings(value):
+    try:
+        KeyBindings(value)
+    except ValueError as exc:  # InterfaceError names the key or command at fault
+        return str(exc)
+    return None
+
+
+def _kinds(value):
+    bad = [k for k in value if k not in KINDS]
+    return (f"{bad} are not the recorder's data kinds: use {', '.join(KINDS)}" if bad
+            else None)
+
+
+def _size(value):
+    ok = len(value) == 2 and all(isinstance(v, int) and v > 0 for v in value)
+    return None if ok else "must be [width, height] in pixels, e.g. [1600, 980]"
+
 
 SCHEMA = {
-    "gui_system_logs_topic": (str, "/gui/system_logs", "messages shown in the log box"),
-    "gui_commands_topic": (str, "/gui/commands", "where the buttons' commands are published"),
+    "gui_system_logs_topic": (str, "/gui/system_logs", "messages shown in the log box", ros_name),
+    "gui_commands_topic": (str, "/gui/commands", "where the buttons' commands are published",
+                           ros_name),
     "skeletal_model_feed_topic": (str, "/mediapipe/image_feed",
-                                  "camera image with the skeleton drawn (bgr8)"),
-    "joint_angles_topic": (str, "/peppertrace/joint_angles", "commanded ten arm angles"),
-    "joint_states_topic": (str, "/joint_states", "measured joint angles of the robot"),
-    "state_topic": (str, "/peppertrace/state", "latched statechart state and allowed commands"),
-    "demos_topic": (str, "/peppertrace/demos", "latched list of recorded demos"),
-    "data_dir": (str, "~/peppertrace_data", "where BROWSE opens (the recorder's data_dir)"),
-    "robot_ip": (str, "127.0.0.1", "robot address shown at start"),
-    "robot_port": (int, 9559, "robot NAOqi port shown at start"),
-    "plot_window_s": (float, 10.0, "seconds of history in the live plots"),
-    "redraw_hz": (float, 30.0, "upper bound of the plots' redraw rate"),
-    "max_sample_rate_hz": (float, 100.0, "fastest expected joint topic; sizes the buffers"),
+                                  "camera image with the skeleton drawn (bgr8)", ros_name),
+    "skeletal_model_status_topic": (str, "/skeletal_model/status",
+                                    "latched JSON of the skeletal model (its current filter)",
+                                    ros_name),
+    "joint_angles_topic": (str, "/peppertrace/joint_angles", "commanded ten arm angles",
+                           ros_name),
+    "joint_states_topic": (str, "/joint_states", "measured joint angles of the robot", ros_name),
+    "state_topic": (str, "/peppertrace/state", "latched statechart state and allowed commands",
+                    ros_name),
+    "demos_topic": (str, "/peppertrace/demos", "latched list of recorded demos", ros_name),
+    "data_dir": (str, "~/peppertrace_demos",
+                 "where BROWSE opens: the recorder's data_dir (launch arg data_dir overrides)"),
+    "robot_ip": (str, "sim", "robot address shown at start; 'sim' is the simulated Pepper "
+                 "(launch arg robot_ip overrides)"),
+    "robot_port": (int, 9559, "robot NAOqi port shown at start (launch arg robot_port "
+                   "overrides)", lambda v: None if 1 <= v <= 65535 else "must be 1-65535"),
+    "plot_window_s": (float, 10.0, "seconds of history in the live plots", positive),
+    "redraw_hz": (float, 30.0, "upper bound of the plots' redraw rate", positive),
+    "max_sample_rate_hz": (float, 100.0, "fastest expected joint topic; sizes the buffers",
+                           positive),
     "limit_margin_rad": (float, 0.02, "a joint this close to a limit is highlighted"),
-    "log_max_lines": (int, 2000, "older log lines are dropped"),
-    "record_kinds": (list, ["estimated_angles", "measured_angles", "camera", "skeleton_feed"],
-                     "check boxes in the Record group (the recorder's data kinds)"),
-    "record_default": (list, ["estimated_angles", "measured_angles"],
-                       "kinds checked at start"),
-    "default_filter": (str, "none", "filter selected until the state names one"),
-    "button_shortcuts": (dict, DEFAULT_BUTTON_SHORTCUTS, "Qt key sequence per button"),
-    "key_bindings": (dict, DEFAULT_KEY_BINDINGS,
-                     "command -> list of keys (recorder's keyboard and pedal bindings)"),
-    "window_size": (list, [1600, 980], "initial width and height in pixels"),
+    "log_max_lines": (int, 2000, "older log lines are dropped", positive),
+    "record_kinds": (list, list(KINDS), "check boxes in the Record group (the recorder's data "
+                     "kinds)", _kinds),
+    "record_default": (list, ["estimated_angles", "measured_angles"], "kinds checked at start",
+                       _kinds),
+    "default_filter": (str, "none", "filter selected until the skeletal model names one"),
+    "button_shortcuts": (dict, DEFAULT_BUTTON_SHORTCUTS,
+                         "Qt key sequence per button; buttons not named keep their default",
+                         _shortcuts),
+    "key_bindings": (dict, dict(DEFAULT_KEY_BINDINGS),
+                     "key name -> command, the same as the recorder's inputs.keyboard.bindings "
+                     "(one character, space, esc, enter, tab, up, f1...)", _key_bindings),
+    "window_size": (list, [1600, 980], "initial width and height in pixels", _size),
 }
 
 
-class ConfigError(ValueError):
-    """A config file that cannot be used; the message names the key and the fix."""
-
-
-def defaults():
-    return {k: _copy(d) for k, (_, d, _) in SCHEMA.items()}
-
-
-def _copy(value):
-    if isinstance(value, dict):
-        return {k: _copy(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return list(value)
-    return value
-
-
-def check(values, source="config"):
-    """Fill defaults and check types; ConfigError for unknown keys or wrong types."""
-    values = dict(values or {})
-    unknown = sorted(set(values) - set(SCHEMA))
+def check(values, source="<gui config>"):
+    """A checked, completed config from a mapping; ConfigError naming the key and the fix."""
+    out = check_config(values, SCHEMA, source)
+    shortcuts = dict(DEFAULT_BUTTON_SHORTCUTS)
+    shortcuts.update(out["button_shortcuts"])
+    out["button_shortcuts"] = shortcuts
+    out["key_bindings"] = dict(out["key_bindings"])
+    out["record_kinds"] = list(out["record_kinds"])
+    out["record_default"] = list(out["record_default"])
+    out["window_size"] = list(out["window_size"])
+    unknown = sorted(set(out["record_default"]) - set(out["record_kinds"]))
     if unknown:
-        raise ConfigError(f"{source}: unknown key(s) {unknown}; known keys: {sorted(SCHEMA)}")
-    out = defaults()
-    for key, value in values.items():
-        kind, default, _ = SCHEMA[key]
-        if kind is float and isinstance(value, int) and not isinstance(value, bool):
-            value = float(value)
-        if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
-            raise ConfigError(f"{source}: '{key}' must be {kind.__name__}, got {value!r} "
-                              f"(default {default!r})")
-        if kind is dict:
-            merged = _copy(default)
-            merged.update(value)
-            value = merged
-        out[key] = value
-    if out["redraw_hz"] <= 0 or out["plot_window_s"] <= 0:
-        raise ConfigError(f"{source}: redraw_hz and plot_window_s must be positive")
-    unknown_kinds = sorted(set(out["record_default"]) - set(out["record_kinds"]))
-    if unknown_kinds:
-        raise ConfigError(f"{source}: record_default names {unknown_kinds}, which are not in "
-                          f"record_kinds {out['record_kinds']}")
+        raise ConfigError(f"{source}: record_default names {unknown}, which are not in "
+                          f"record_kinds {out['record_kinds']}: add them there or untick them")
     out["data_dir"] = os.path.expanduser(out["data_dir"])
     return out
 
@@ -105,23 +117,37 @@ def load_gui_config(path=None):
     """Checked config from a YAML file (None: the defaults)."""
     if path is None:
         return check({})
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except OSError as exc:
-        raise ConfigError(f"cannot read GUI config {path}: {exc.strerror}; "
-                          "pass an existing file as ~config") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"GUI config {path} is not valid YAML: {exc}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"GUI config {path} must be a mapping of keys to values")
-    return check(data, str(path))
+    return check(load_config(path, SCHEMA), os.fspath(path))
 
 
 def describe():
     """Markdown table of the keys (for the README)."""
-    rows = ["| key | type | default | description |", "|---|---|---|---|"]
-    for key, (kind, default, text) in SCHEMA.items():
-        shown = "see module" if isinstance(default, dict) else repr(default)
-        rows.append(f"| {key} | {kind.__name__} | {shown} | {text} |")
-    return "\n".join(rows)
+    return describe_schema(SCHEMA)
+
+
+OVERRIDES = ("robot_ip", "robot_port", "data_dir")
+
+
+def apply_overrides(config, source="launch argument", **values):
+    """`config` with the launch arguments robot_ip, robot_port, data_dir that are not empty.
+
+    They arrive as text (or an int, however roslaunch typed them); a bad port is a
+    ConfigError naming the argument.
+    """
+    out = dict(config)
+    for key, value in values.items():
+        if key not in OVERRIDES:
+            raise ConfigError(f"{source} {key!r} is not an override: use {', '.join(OVERRIDES)}")
+        text = "" if value is None else str(value).strip()
+        if not text:
+            continue
+        if key == "robot_port":
+            if not text.isdigit() or not 1 <= int(text) <= 65535:
+                raise ConfigError(f"{source} robot_port:={text} is not a port: use a number "
+                                  "from 1 to 65535 (NAOqi listens on 9559)")
+            out[key] = int(text)
+        elif key == "data_dir":
+            out[key] = os.path.expanduser(text)
+        else:
+            out[key] = text
+    return out

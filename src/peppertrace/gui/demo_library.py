@@ -1,7 +1,9 @@
-"""The demo library panel: the recorder's list of demos with replay, rename and delete.
+"""The demo library panel: the recorder's recordings with replay, rename and delete.
 
 Nothing here touches files: every action is a /gui/commands string that the recorder serves,
-and the list refreshes from its latched /peppertrace/demos answer.
+and the list refreshes from its latched /peppertrace/demos answer. A row is one recording
+(`<demo>/demo_<N>`); replay plays that recording, rename and delete act on its whole demo,
+as the grammar's RENAME_DEMO and DELETE_DEMO take a demo name.
 """
 from PyQt5.QtCore import Qt, pyqtSignal
 from PyQt5.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QInputDialog,
@@ -18,11 +20,11 @@ class DemoLibrary(QWidget):
     #: (level, text) for the log box when the user's input cannot be sent.
     problem = pyqtSignal(str, str)
 
-    COLUMNS = ("name", "date", "length", "recorded")
+    COLUMNS = ("demo", "#", "date", "length", "recorded")
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.demos = []
+        self.recordings = []
         self.table = QTableWidget(0, len(self.COLUMNS), self)
         self.table.setHorizontalHeaderLabels(self.COLUMNS)
         self.table.setSelectionBehavior(QAbstractItemView.SelectRows)
@@ -51,60 +53,78 @@ class DemoLibrary(QWidget):
         lay.addWidget(self.table)
         lay.addLayout(buttons)
 
-    def set_demos(self, demos):
-        selected = self.selected_name()
-        self.demos = list(demos)
-        self.table.setRowCount(len(self.demos))
-        for row, d in enumerate(self.demos):
-            cells = (d.name, d.date, model.format_duration(d.duration_s), ", ".join(d.kinds))
+    def set_recordings(self, recordings):
+        selected = self.selected()
+        self.recordings = list(recordings)
+        self.table.setRowCount(len(self.recordings))
+        for row, r in enumerate(self.recordings):
+            length = "recording..." if r.active else model.format_duration(r.duration_s)
+            cells = (r.demo, str(r.index), r.date, length,
+                     ", ".join(model.summarise_whats(r.whats)))
+            tip = r.ref + "\n" + "\n".join(r.paths)
             for col, text in enumerate(cells):
                 item = QTableWidgetItem(text)
-                item.setToolTip("\n".join(d.bags) or d.name)
-                if col == 2:
+                item.setToolTip(tip)
+                if col in (1, 3):
                     item.setTextAlignment(Qt.AlignRight | Qt.AlignVCenter)
                 self.table.setItem(row, col, item)
-            if d.name == selected:
+            if selected is not None and r.ref == selected.ref:
                 self.table.selectRow(row)
         self.selection_changed.emit()
 
-    def selected_name(self):
+    def selected(self):
+        """The selected RecordingEntry, or None."""
         rows = self.table.selectionModel().selectedRows()
-        if not rows or rows[0].row() >= len(self.demos):
+        if not rows or rows[0].row() >= len(self.recordings):
             return None
-        return self.demos[rows[0].row()].name
+        return self.recordings[rows[0].row()]
 
-    def select(self, name):
-        for row, d in enumerate(self.demos):
-            if d.name == name:
-                self.table.selectRow(row)
-                return True
-        return False
+    def selection_problem(self):
+        """Why the selection cannot be replayed/renamed/deleted now, or None."""
+        r = self.selected()
+        if r is None:
+            return "select a recording in the list first"
+        if r.active:
+            return f"{r.ref} is still being recorded: press Record STOP first"
+        return None
+
+    def select(self, ref):
+        """Select the row of recording `ref` (`<demo>/demo_<N>`) or of a demo's newest one."""
+        rows = [i for i, r in enumerate(self.recordings) if ref in (r.ref, r.demo)]
+        if rows:
+            self.table.selectRow(rows[-1])
+        return bool(rows)
 
     def replay_selected(self):
-        name = self.selected_name()
-        if name:
-            self.command.emit(model.start_replay_command(name))
+        r = self.selected()
+        if r is not None:
+            self._emit(lambda: model.start_replay_command(r.ref))
 
     def rename_selected(self):
-        name = self.selected_name()
-        if not name:
+        r = self.selected()
+        if r is None:
             return
-        new, ok = QInputDialog.getText(self, "Rename demo", f"New name for '{name}':",
-                                       text=name)
-        if not ok or not new.strip() or new.strip() == name:
+        new, ok = QInputDialog.getText(self, "Rename demo",
+                                       f"New name for the demo '{r.demo}' (all its "
+                                       "recordings):", text=r.demo)
+        if not ok or not new.strip() or new.strip() == r.demo:
             return
-        try:
-            self.command.emit(model.rename_command(name, new))
-        except ValueError as exc:
-            self.problem.emit("WARN", f"[GUI] {exc}")
+        self._emit(lambda: model.rename_command(r.demo, new))
 
     def delete_selected(self):
-        name = self.selected_name()
-        if not name:
+        r = self.selected()
+        if r is None:
             return
+        count = sum(1 for x in self.recordings if x.demo == r.demo)
         answer = QMessageBox.question(
             self, "Delete demo",
-            f"Delete the demo '{name}' and its recordings? This cannot be undone.",
+            f"Delete the demo '{r.demo}' and its {count} recording(s)? This cannot be undone.",
             QMessageBox.Yes | QMessageBox.No, QMessageBox.No)
         if answer == QMessageBox.Yes:
-            self.command.emit(model.delete_command(name))
+            self._emit(lambda: model.delete_command(r.demo))
+
+    def _emit(self, build):
+        try:
+            self.command.emit(build())
+        except ValueError as exc:
+            self.problem.emit("WARN", f"[GUI] {exc}")

@@ -11,6 +11,7 @@ from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QFileDialog, QGridLayout, 
                              QWidget)
 
 from peppertrace.core.pepper import ARM_JOINTS
+from peppertrace.inputs.keyboard import KeyBindings
 from peppertrace.gui import model
 from peppertrace.gui.demo_library import DemoLibrary
 from peppertrace.gui.plots import JointPlots
@@ -41,6 +42,7 @@ class MainWindow(QMainWindow):
         self.config = config
         self.bridge = bridge
         self.state = model.StateView()
+        self.current_filter = None
         self.ignore_state = False
         self.redraw_count = 0
         self._seen = {"commanded": -1, "frame": -1}
@@ -58,6 +60,7 @@ class MainWindow(QMainWindow):
         bridge.log_received.connect(self.append_log)
         bridge.state_received.connect(self.on_state_text)
         bridge.demos_received.connect(self.on_demos_text)
+        bridge.skeletal_status_received.connect(self.on_skeletal_status)
         bridge.problem.connect(self.log_local)
         self.library.command.connect(self.send)
         self.library.problem.connect(self.log_local)
@@ -196,7 +199,7 @@ class MainWindow(QMainWindow):
                 radio.setShortcut(QKeySequence(shortcut))
             radio.setObjectName(f"filter_{name}")
             radio.setChecked(name == c["default_filter"])
-            radio.clicked.connect(lambda _=False, n=name: self.send(f"FILTER,{n}"))
+            radio.clicked.connect(lambda _=False, n=name: self.send(model.filter_command(n)))
             self.filter_group.addButton(radio)
             self.filter_buttons[name] = radio
             self._gated.append((radio, "FILTER", f"Smooth the angles with the {name} filter",
@@ -213,9 +216,10 @@ class MainWindow(QMainWindow):
             grid.addWidget(light, i // 2, i % 2)
         col.addWidget(status)
 
-        keys = ", ".join(f"{'/'.join(v)}: {k.lower().replace('_', ' ')}"
-                         for k, v in self.config["key_bindings"].items())
-        self.keys_label = QLabel(f"Keys and pedal: {keys}")
+        self.key_bindings = KeyBindings(self.config["key_bindings"])
+        keys = ", ".join(f"{k}: {c.lower().replace('_', ' ')}"
+                         for k, c in self.key_bindings.as_dict().items())
+        self.keys_label = QLabel(f"Keys (as in the recorder's terminal): {keys}")
         self.keys_label.setWordWrap(True)
         self.keys_label.setStyleSheet("color: #8a8a8a; font-size: 8pt;")
         col.addWidget(self.keys_label)
@@ -252,14 +256,17 @@ class MainWindow(QMainWindow):
         # Right: live plots over the demo library.
         self.plots = JointPlots(self.config["plot_window_s"], self.config["limit_margin_rad"])
         self.library = DemoLibrary()
+        self.library.setObjectName("library")
         lib = self.library
         for button, key, text, command in (
                 (lib.refresh_button, "list_demos", "Ask the recorder for the demos",
                  "LIST_DEMOS"),
-                (lib.replay_button, "replay_demo", "Replay the selected demo", "START_REPLAY"),
-                (lib.rename_button, "rename_demo", "Rename the selected demo", "RENAME_DEMO"),
-                (lib.delete_button, "delete_demo", "Delete the selected demo (asks first)",
-                 "DELETE_DEMO")):
+                (lib.replay_button, "replay_demo", "Replay the selected recording",
+                 "START_REPLAY"),
+                (lib.rename_button, "rename_demo", "Rename the selected recording's demo",
+                 "RENAME_DEMO"),
+                (lib.delete_button, "delete_demo",
+                 "Delete the selected recording's demo (asks first)", "DELETE_DEMO")):
             shortcut = self.shortcuts.get(key, "")
             if shortcut:
                 button.setText(f"{button.text()}  ({shortcut})")
@@ -292,17 +299,25 @@ class MainWindow(QMainWindow):
                                      f"{self.config['state_topic']}")
 
     def _need_selection(self):
-        return None if self.library.selected_name() else "select a demo in the list first"
+        return self.library.selection_problem()
 
     def _bind_keys(self):
+        """The recorder's key bindings as window shortcuts: same key names, same commands.
+
+        Shortcuts rather than keyPressEvent, so a focused button does not eat Space; a text
+        field still gets its typing (Qt gives it printable keys first).
+        """
         self.key_shortcuts = {}
-        for command, keys in self.config["key_bindings"].items():
-            self.key_shortcuts[command] = []
-            for key in keys if isinstance(keys, list) else [keys]:
-                sc = QShortcut(QKeySequence(str(key)), self)
-                sc.setContext(Qt.WindowShortcut)
-                sc.activated.connect(lambda c=command: self.send(c))
-                self.key_shortcuts[command].append(sc)
+        for key in self.key_bindings.as_dict():
+            sc = QShortcut(QKeySequence(model.qt_key_sequence(key)), self)
+            sc.setContext(Qt.WindowShortcut)
+            sc.activated.connect(lambda k=key: self.on_bound_key(k))
+            self.key_shortcuts[key] = sc
+
+    def on_bound_key(self, key):
+        command = self.key_bindings.command_for(key)
+        if command is not None:
+            self.send(command)
 
     # ------------------------------------------------------------------ state
     def on_state_text(self, text):
@@ -326,19 +341,32 @@ class MainWindow(QMainWindow):
                 reason = extra()
             widget.setEnabled(reason is None)
             widget.setToolTip(self._tip(text if reason is None else reason, widget))
-        colours = model.light_colours(self.state.states) if self.state.received else {}
+        colours = self.state.lights()
         for key, light in self.lights.items():
-            light.set_colour(colours.get(key, model.UNKNOWN))
-        if self.state.filter in self.filter_buttons:
-            self.filter_buttons[self.state.filter].setChecked(True)
+            colour = colours.get(key, model.UNKNOWN)
+            light.set_colour(colour, model.light_tooltip(key, colour))
+        if self.state.filter is not None:
+            self.show_filter(self.state.filter)
         if self.state.received:
             self.statusBar().showMessage("State: " + (", ".join(self.state.states) or "-"))
 
     def on_demos_text(self, text):
         try:
-            self.library.set_demos(model.parse_demos(text))
+            self.library.set_recordings(model.parse_demos(text))
         except ValueError as exc:
             self.log_local("ERROR", f"[GUI] {exc}")
+
+    def on_skeletal_status(self, text):
+        name = model.skeletal_filter(text)
+        if name is not None:
+            self.show_filter(name)
+
+    def show_filter(self, name):
+        """Select the radio button of the filter in use (no command is sent)."""
+        if name not in self.filter_buttons:
+            return
+        self.current_filter = name
+        self.filter_buttons[name].setChecked(True)
 
     # ------------------------------------------------------------------ actions
     def send(self, command):
@@ -356,15 +384,19 @@ class MainWindow(QMainWindow):
         return [k for k, box in self.kind_boxes.items() if box.isChecked()]
 
     def on_kinds_changed(self):
-        self.send(model.record_command(self.selected_kinds()))
+        try:
+            self.send(model.record_command(self.selected_kinds()))
+        except ValueError as exc:
+            self.log_local("WARN", f"[GUI] {exc}")
 
     def on_start_record(self):
         try:
+            record = model.record_command(self.selected_kinds())
             start = model.start_record_command(self.name_edit.text())
         except ValueError as exc:
             self.log_local("WARN", f"[GUI] {exc}")
             return
-        self.send(model.record_command(self.selected_kinds()))
+        self.send(record)
         self.send(start)
 
     def on_start_replay(self):
@@ -419,11 +451,7 @@ class MainWindow(QMainWindow):
         except ValueError as exc:
             self.stick.set_message(f"cannot draw the arms: {exc}")
             return
-        if positions is None:
-            self.stick.set_message("forward kinematics not available "
-                                   "(peppertrace.core.pepper.forward_kinematics)")
-        else:
-            self.stick.set_positions(positions)
+        self.stick.set_positions(positions)
 
     # ------------------------------------------------------------------ closing
     def closeEvent(self, event):

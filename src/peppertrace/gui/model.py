@@ -1,6 +1,7 @@
 """What the window shows, computed from the messages (no Qt, no ROS): commands, state, logs.
 
-The strings built here are the GUI's half of the /gui/commands grammar (docs/ARCHITECTURE.md).
+Command strings are built with the grammar's own `format_command` and parsed back before
+they are sent, so the GUI can only send what the recorder accepts (docs/ARCHITECTURE.md).
 """
 import fnmatch
 import ipaddress
@@ -8,28 +9,36 @@ import json
 import re
 from dataclasses import dataclass, field
 
-RECORD_KINDS = ("estimated_angles", "measured_angles", "camera", "skeleton_feed")
+from peppertrace.core import commands
+from peppertrace.core.addresses import SIM_ADDRESS
+from peppertrace.core.commands import Command, CommandError, format_command
+from peppertrace.core.demo_library import topic_to_what
+from peppertrace.core.filters import filter_names as _registry
+from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
 
-# Characters that would break the comma/bracket grammar of /gui/commands.
-_BAD_NAME = re.compile(r"[,\[\]\s/\\]")
+RECORD_KINDS = tuple(KINDS)
 
 
 def filter_names():
-    """The filter registry's names; the only place that knows about the fallback list."""
-    try:
-        from peppertrace.core.filters import filter_names as registry
-    except ImportError:  # the registry is merged separately; keep the GUI usable until then
-        return ("none", "mean", "butterworth", "biological", "one_euro")
-    return tuple(registry())
+    """The filter registry's names, in its order (the radio buttons)."""
+    return tuple(_registry())
 
 
 # ------------------------------------------------------------------------------- commands
+def _checked(command):
+    """The string of `command`, parsed back: a string the grammar refuses is a bug here."""
+    text = format_command(command)
+    commands.parse(text)
+    return text
+
+
 def connect_command(ip, port):
     """`CONNECT,<ip>,<port>`; raises ValueError with a message for the user."""
     ip = ip.strip()
     port = port.strip()
     if not ip or "," in ip or " " in ip:
-        raise ValueError(f"robot IP '{ip}' is not valid: enter an address like 192.168.1.10")
+        raise ValueError(f"robot IP '{ip}' is not valid: enter an address like 192.168.1.10 "
+                         f"(or '{SIM_ADDRESS}' for the simulated Pepper)")
     try:
         ipaddress.ip_address(ip)
     except ValueError:
@@ -39,83 +48,129 @@ def connect_command(ip, port):
     if not port.isdigit() or not 1 <= int(port) <= 65535:
         raise ValueError(f"robot port '{port}' is not a number from 1 to 65535: "
                          "NAOqi listens on 9559 by default")
-    return f"CONNECT,{ip},{int(port)}"
+    return _checked(Command("CONNECT", {"ip": ip, "port": int(port)}))
 
 
 def record_command(kinds):
     """`RECORD[<kind>,<kind>...]` in RECORD_KINDS order, whatever order `kinds` has."""
     chosen = [k for k in RECORD_KINDS if k in set(kinds)]
     chosen += sorted(set(kinds) - set(RECORD_KINDS))
-    return "RECORD[" + ",".join(chosen) + "]"
+    if not chosen:
+        raise ValueError("nothing is ticked to record: tick at least one box in the Record "
+                         "group (estimated angles records what the robot is told to do)")
+    return _checked(Command("RECORD", {"selection": chosen}))
 
 
 def check_demo_name(name):
-    """A demo name usable in the grammar, or ValueError saying what to change."""
-    if not name or _BAD_NAME.search(name):
-        raise ValueError(f"demo name '{name}' must not be empty nor contain commas, brackets, "
-                         "slashes or spaces: use letters, digits, '-' and '_'")
-    return name
+    """A demo name the grammar accepts, or ValueError saying what to change."""
+    try:
+        return commands.valid_name(name, "demo name")
+    except CommandError as exc:
+        raise ValueError(str(exc)) from None
 
 
 def start_record_command(name):
     name = name.strip()
-    if not name:
-        return "START_RECORD"
-    return "START_RECORD," + check_demo_name(name)
+    return _checked(Command("START_RECORD", {"name": check_demo_name(name) if name else None}))
 
 
 def start_replay_command(what):
+    """`START_REPLAY,<what>`: a .bag path, a demo name or a recording `<demo>/demo_<N>`."""
     what = what.strip()
     if not what:
         raise ValueError("nothing to replay: enter a .bag path or a demo name, "
                          "or press BROWSE")
-    if "," in what:
-        raise ValueError(f"replay path '{what}' contains a comma, which /gui/commands cannot "
-                         "carry: rename the file or pick the demo in the library")
-    return "START_REPLAY," + what
+    return _checked(Command("START_REPLAY", {"what": what}))
 
 
 def rename_command(old, new):
-    return f"RENAME_DEMO,{check_demo_name(old)},{check_demo_name(new.strip())}"
+    return _checked(Command("RENAME_DEMO", {"old": check_demo_name(old),
+                                            "new": check_demo_name(new.strip())}))
 
 
 def delete_command(name):
-    return "DELETE_DEMO," + check_demo_name(name)
+    return _checked(Command("DELETE_DEMO", {"name": check_demo_name(name)}))
+
+
+def filter_command(name):
+    return _checked(Command("FILTER", {"name": name}))
+
+
+# ------------------------------------------------------------------------------- keys
+# The recorder's key names (peppertrace.inputs.keyboard) as Qt key sequences, so one
+# bindings table drives the terminal and the window.
+_QT_KEYS = {"space": "Space", "esc": "Escape", "enter": "Return", "tab": "Tab",
+            "backspace": "Backspace", "up": "Up", "down": "Down", "left": "Left",
+            "right": "Right", **{f"f{i}": f"F{i}" for i in range(1, 13)}}
+
+
+def qt_key_sequence(name):
+    """The QKeySequence text for a recorder key name (`d` -> `D`, `D` -> `Shift+D`)."""
+    if name in _QT_KEYS:
+        return _QT_KEYS[name]
+    if len(name) == 1 and name.isalpha():
+        return f"Shift+{name}" if name.isupper() else name.upper()
+    if len(name) == 1:
+        return name
+    raise ValueError(f"key {name!r} is not a key name of peppertrace.inputs.keyboard")
 
 
 # ------------------------------------------------------------------------------- state
-# Status lights from /peppertrace/state. State names are the recorder's (opaque here): each
-# light takes the colour of the first pattern (fnmatch, case-insensitive) that matches any
-# state. Adjust this table, not the code, when the statechart's names change.
+# Status lights from /peppertrace/state. Each light takes the colour of the first rule whose
+# pattern (fnmatch, case-sensitive) matches an active state name (the chart's short names,
+# one per region: Robot_*, Logger_*, Player_*); "*" is the light's colour when no other
+# rule matches. A test runs the real chart through every configuration against this table.
 OK, BUSY, OFF, ERROR, UNKNOWN = "ok", "busy", "off", "error", "unknown"
+DEMONSTRATING = "Robot_Connected_Demonstrating_"
 STATUS_LIGHTS = {
-    "robot": [("*robot*lost*", ERROR), ("*robot*fail*", ERROR), ("*robot*error*", ERROR),
-              ("*robot*disconnecting*", BUSY), ("*robot*disconnected*", OFF),
-              ("*robot*connecting*", BUSY), ("*robot*connected*", OK)],
-    "camera": [("*camera*lost*", ERROR), ("*camera*error*", ERROR), ("*camera*off*", OFF),
-               ("*camera*ok*", OK), ("*camera*streaming*", OK)],
-    "skeletal_model": [("*skeleton*lost*", ERROR), ("*person*lost*", BUSY),
-                       ("*notdemonstrating*", OFF), ("*demonstrat*stopped*", OFF),
-                       ("*person*found*", OK), ("*demonstrating*", OK)],
-    "recording": [("*logger*error*", ERROR), ("*notrecording*", OFF), ("*recording*", OK)],
-    "replay": [("*player*error*", ERROR), ("*player*stopped*", OFF), ("*notreplaying*", OFF),
-               ("*player*idle*", OFF), ("*replaying*", OK), ("*player*playing*", OK)],
+    "robot": [("Robot_Disconnected", OFF), ("Robot_Connecting", BUSY),
+              ("Robot_Connected*", OK)],
+    "skeletal_model": [(DEMONSTRATING + "Tracking", OK), (DEMONSTRATING + "PersonLost", BUSY),
+                       (DEMONSTRATING + "CameraLost", ERROR), ("*", OFF)],
+    "recording": [("Logger_Recording", OK), ("Logger_NotRecording", OFF)],
+    "replay": [("Player_Replaying", OK), ("Player_Stopped", OFF)],
+    # Then the state's "camera" key (CAMERA_VALUES) when the recorder sends it.
+    "camera": [(DEMONSTRATING + "CameraLost", ERROR)],
 }
+CAMERA_VALUES = {"ok": OK, "no frames": BUSY}
+# Without the key: in Tracking or PersonLost the chart has not seen the camera go.
+CAMERA_FALLBACK = [(DEMONSTRATING + "Tracking", OK), (DEMONSTRATING + "PersonLost", OK)]
 LIGHT_LABELS = {"robot": "Robot", "camera": "Camera", "skeletal_model": "Skeletal model",
                 "recording": "Recording", "replay": "Replay"}
+LIGHT_MEANING = {
+    "robot": {OK: "connected", BUSY: "connecting", OFF: "disconnected"},
+    "camera": {OK: "frames arriving", BUSY: "no frames (is the camera or video driver "
+               "running?)", ERROR: "camera lost while demonstrating"},
+    "skeletal_model": {OK: "tracking a person", BUSY: "demonstrating, no person in view",
+                       ERROR: "demonstrating, camera lost", OFF: "not demonstrating"},
+    "recording": {OK: "recording", OFF: "not recording"},
+    "replay": {OK: "replaying", OFF: "stopped"},
+}
 
 
-def light_colours(states, table=STATUS_LIGHTS):
-    """{light: OK/BUSY/OFF/ERROR/UNKNOWN} for the given state names."""
-    lowered = [s.lower() for s in states]
-    out = {}
-    for light, rules in table.items():
-        out[light] = UNKNOWN
-        for pattern, colour in rules:
-            if any(fnmatch.fnmatchcase(s, pattern) for s in lowered):
-                out[light] = colour
-                break
+def _rule_colour(rules, states):
+    for pattern, colour in rules:
+        if any(fnmatch.fnmatchcase(s, pattern) for s in states):
+            return colour
+    return UNKNOWN
+
+
+def light_colours(states, camera=None, table=STATUS_LIGHTS):
+    """{light: OK/BUSY/OFF/ERROR/UNKNOWN} for the active state names and the camera key."""
+    out = {light: _rule_colour(rules, states) for light, rules in table.items()}
+    if out.get("camera") == UNKNOWN:
+        if camera is not None:
+            out["camera"] = CAMERA_VALUES.get(camera, UNKNOWN)
+        else:
+            out["camera"] = _rule_colour(CAMERA_FALLBACK, states)
     return out
+
+
+def light_tooltip(light, colour):
+    meaning = LIGHT_MEANING.get(light, {}).get(colour)
+    if meaning is None:
+        meaning = "no state from the recorder yet" if colour == UNKNOWN else colour
+    return f"{LIGHT_LABELS.get(light, light)}: {meaning}"
 
 
 NO_STATE_REASON = ("no state from demonstration_recorder yet (/peppertrace/state): "
@@ -129,6 +184,7 @@ class StateView:
     allowed: dict = field(default_factory=dict)
     filter: str = None
     received: bool = False
+    camera: str = None
 
     def refusal(self, command):
         """None when `command` is allowed now, else the reason it is not (for a tooltip)."""
@@ -139,6 +195,11 @@ class StateView:
             return None
         reason = self.allowed[command]
         return None if reason is None else str(reason)
+
+    def lights(self):
+        if not self.received:
+            return {light: UNKNOWN for light in STATUS_LIGHTS}
+        return light_colours(self.states, self.camera)
 
 
 def parse_state(text):
@@ -155,13 +216,25 @@ def parse_state(text):
     if not isinstance(states, list) or not isinstance(allowed, dict):
         raise ValueError("/peppertrace/state: 'states' must be a list and 'allowed' an object")
     filt = data.get("filter")
+    camera = data.get("camera")
     return StateView([str(s) for s in states], dict(allowed),
-                     filt if isinstance(filt, str) else None, True)
+                     filt if isinstance(filt, str) else None, True,
+                     camera if isinstance(camera, str) else None)
 
 
-def permissive_state(commands):
+def permissive_state(names):
     """Every command allowed: the unit-test sequence runs without a recorder."""
-    return StateView(["UnitTest"], {c: None for c in commands}, None, True)
+    return StateView(["UnitTest"], {c: None for c in names}, None, True)
+
+
+def skeletal_filter(text):
+    """The current filter's name from /skeletal_model/status JSON, or None if it names none."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError:
+        return None
+    name = data.get("filter") if isinstance(data, dict) else None
+    return name if isinstance(name, str) else None
 
 
 # ------------------------------------------------------------------------------- logs
@@ -180,16 +253,23 @@ def log_level(line):
 
 # ------------------------------------------------------------------------------- demos
 @dataclass
-class DemoEntry:
-    name: str
+class RecordingEntry:
+    """One recording of /peppertrace/demos (core/demo_library.py's RecordingInfo.to_dict)."""
+    demo: str
+    index: int
+    ref: str
     date: str
-    duration_s: float
-    kinds: tuple
-    bags: tuple
+    duration_s: float   # None: unknown (bag index unread)
+    whats: tuple
+    paths: tuple
+    active: bool = False
 
 
 def parse_demos(text):
-    """DemoEntry list from /peppertrace/demos JSON; ValueError naming what is wrong."""
+    """RecordingEntry list (demo by demo, oldest recording first) from /peppertrace/demos JSON.
+
+    ValueError naming what is wrong; the format is core.demo_library's DemoInfo.to_dict().
+    """
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -197,20 +277,47 @@ def parse_demos(text):
     if not isinstance(data, list):
         raise ValueError("/peppertrace/demos must be a JSON list of demos")
     out = []
-    for item in data:
-        if not isinstance(item, dict) or "name" not in item:
-            raise ValueError(f"/peppertrace/demos entry {item!r} has no 'name'")
-        try:
-            duration = float(item.get("duration_s") or 0.0)
-        except (TypeError, ValueError):
-            duration = float("nan")
-        out.append(DemoEntry(str(item["name"]), str(item.get("date", "")), duration,
-                             tuple(item.get("kinds") or ()), tuple(item.get("bags") or ())))
+    for demo in data:
+        if not isinstance(demo, dict) or not isinstance(demo.get("name"), str):
+            raise ValueError(f"/peppertrace/demos entry {str(demo)[:80]} has no 'name'")
+        recordings = demo.get("recordings")
+        if not isinstance(recordings, list):
+            raise ValueError(f"/peppertrace/demos: demo '{demo['name']}' has no 'recordings' "
+                             "list (is the recorder older than the GUI?)")
+        for rec in recordings:
+            if not isinstance(rec, dict):
+                raise ValueError(f"/peppertrace/demos: a recording of '{demo['name']}' is "
+                                 "not an object")
+            try:
+                index = int(rec.get("index"))
+            except (TypeError, ValueError):
+                raise ValueError(f"/peppertrace/demos: a recording of '{demo['name']}' has no "
+                                 "number 'index'") from None
+            duration = rec.get("duration")
+            if not isinstance(duration, (int, float)) or isinstance(duration, bool):
+                duration = None
+            name = str(rec.get("demo") or demo["name"])
+            out.append(RecordingEntry(
+                name, index, str(rec.get("ref") or f"{name}/demo_{index}"),
+                str(rec.get("date") or ""), duration, tuple(map(str, rec.get("whats") or ())),
+                tuple(map(str, rec.get("paths") or ())), bool(rec.get("active"))))
     return out
 
 
+def summarise_whats(whats):
+    """The data kinds a recording holds in full (by their default topics), then other whats."""
+    rest = list(dict.fromkeys(whats))
+    kinds = []
+    for kind, roles in KINDS.items():
+        parts = [topic_to_what(DEFAULT_TOPICS[r]) for r in roles]
+        if all(p in rest for p in parts):
+            kinds.append(kind)
+            rest = [w for w in rest if w not in parts]
+    return kinds + rest
+
+
 def format_duration(seconds):
-    if seconds != seconds:  # NaN
+    if seconds is None or seconds != seconds:  # unknown or NaN
         return "?"
     if seconds < 60:
         return f"{seconds:.1f} s"

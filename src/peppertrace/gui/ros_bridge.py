@@ -46,6 +46,7 @@ class RosBridge(QObject):
     log_received = pyqtSignal(str)
     state_received = pyqtSignal(str)
     demos_received = pyqtSignal(str)
+    skeletal_status_received = pyqtSignal(str)
     #: (level, text) for problems found in the bridge itself, shown in the log box.
     problem = pyqtSignal(str, str)
 
@@ -67,6 +68,8 @@ class RosBridge(QObject):
                              queue_size=200),
             rospy.Subscriber(config["state_topic"], String, self._on_state, queue_size=10),
             rospy.Subscriber(config["demos_topic"], String, self._on_demos, queue_size=10),
+            rospy.Subscriber(config["skeletal_model_status_topic"], String,
+                             self._on_skeletal_status, queue_size=5),
             rospy.Subscriber(config["joint_angles_topic"], JointState, self._on_commanded,
                              queue_size=50),
             rospy.Subscriber(config["joint_states_topic"], JointState, self._on_measured,
@@ -87,6 +90,10 @@ class RosBridge(QObject):
     def _on_demos(self, msg):
         if not self._closed:
             self.demos_received.emit(msg.data)
+
+    def _on_skeletal_status(self, msg):
+        if not self._closed:
+            self.skeletal_status_received.emit(msg.data)
 
     def _on_commanded(self, msg):
         self.commanded.append(time.monotonic(),

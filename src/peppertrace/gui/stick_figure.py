@@ -4,6 +4,8 @@ from PyQt5.QtCore import QPointF, QRectF, QSize, Qt
 from PyQt5.QtGui import QColor, QPainter, QPen
 from PyQt5.QtWidgets import QSizePolicy, QWidget
 
+from peppertrace.core.pepper import forward_kinematics
+
 CHAIN = ("Shoulder", "Elbow", "Wrist", "Hand")
 ARM_COLOURS = {"L": QColor("#36c5f0"), "R": QColor("#ff9f1c")}
 # Body outline in the torso frame (x forward, y left, z up), metres; Pepper-like proportions.
@@ -14,15 +16,7 @@ _VIEW_HALF = 0.48  # metres shown either side of the torso origin
 
 
 def figure_positions(angles):
-    """Joint positions from an angle dict through the core's forward kinematics.
-
-    None when `peppertrace.core.pepper.forward_kinematics` is not available (it is merged
-    separately); the widget then says so instead of drawing a guess.
-    """
-    try:
-        from peppertrace.core.pepper import forward_kinematics
-    except ImportError:
-        return None
+    """Joint positions (FK_POINTS) from an angle dict: the core's forward kinematics."""
     return forward_kinematics(angles)
 
 

@@ -43,9 +43,9 @@ class StatusLight(QWidget):
     def colour(self):
         return self.lamp.colour
 
-    def set_colour(self, colour):
+    def set_colour(self, colour, tooltip=None):
         self.lamp.colour = colour
-        self.setToolTip(f"{self.label.text()}: {colour}")
+        self.setToolTip(tooltip or f"{self.label.text()}: {colour}")
         self.lamp.update()
 
 

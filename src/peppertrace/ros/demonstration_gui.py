@@ -1,6 +1,7 @@
 """demonstration_gui node: the PyQt5 control window (spec 4.5, 5.4).
 
 Private parameters: ~config (YAML path; default the package's config/demonstration_gui.yaml),
+~robot_ip, ~robot_port, ~data_dir (override the file when not empty),
 ~unit_test (run the spec's simulated button sequence, then exit), ~step_s (seconds a step).
 """
 import sys
@@ -8,7 +9,7 @@ from pathlib import Path
 
 import rospy
 
-from peppertrace.gui.config import ConfigError, load_gui_config
+from peppertrace.gui.config import OVERRIDES, ConfigError, apply_overrides, load_gui_config
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "demonstration_gui.yaml"
 
@@ -31,6 +32,8 @@ def main(argv=None):
     path = rospy.get_param("~config", default_config_path())
     try:
         config = load_gui_config(path)
+        config = apply_overrides(config, "parameter",
+                                 **{k: rospy.get_param("~" + k, "") for k in OVERRIDES})
     except ConfigError as exc:
         rospy.logfatal(str(exc))
         return 2
