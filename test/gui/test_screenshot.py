@@ -1,5 +1,10 @@
-"""Screenshot for the README: the window with sample traffic flowing over a real master."""
-import json
+"""Screenshots: the window with sample traffic over a real master, and the docs command.
+
+Both write into tmp_path; docs/gui.png changes only through `make docs`
+(python -m peppertrace.gui.screenshot docs/gui.png).
+"""
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -7,107 +12,55 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-from PyQt5.QtGui import QColor
+from PyQt5.QtGui import QColor, QImage
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import String
 
-from peppertrace.bench.gui_feed import gesture
 from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
-from peppertrace.gui import stick_figure
+from peppertrace.gui import sample
+from peppertrace.gui.screenshot import WINDOW_SIZE
+from peppertrace.gui.stick_figure import ARM_COLOURS
 
 REPO = Path(__file__).resolve().parents[2]
-PHOTO = Path("/usr/share/doc/opencv-doc/examples/data/messi5.jpg")
-pytestmark = [pytest.mark.gui, pytest.mark.ros]
+pytestmark = pytest.mark.gui
+COMMANDED = QColor("#36c5f0")  # the plots' commanded pen, the stick figure's left arm
 
 
-def _rot(axis, a):
-    c, s = np.cos(a), np.sin(a)
-    if axis == "x":
-        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-    if axis == "y":
-        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+def colour_count(image, w=400, h=245):
+    small = image.scaled(w, h)
+    return len({small.pixel(x, y) for x in range(small.width()) for y in range(small.height())})
 
 
-def test_fk(angles):
-    """Hand-made arm positions from the URDF numbers (FACTS 1), used only until the core's
-    forward_kinematics is merged."""
-    out = {}
-    for side, sign in (("L", 1), ("R", -1)):
-        a = {j[1:]: angles[j] for j in ARM_JOINTS if j[0] == side}
-        shoulder = np.array([-0.057, sign * 0.14974, 0.08682])
-        r = _rot("y", a["ShoulderPitch"]) @ _rot("z", a["ShoulderRoll"])
-        elbow = shoulder + r @ np.array([0.1812, sign * 0.015, 0.00013])
-        r = r @ _rot("y", -0.157079) @ _rot("x", a["ElbowYaw"]) @ _rot("z", a["ElbowRoll"])
-        wrist = elbow + r @ np.array([0.15, 0, 0])
-        hand = wrist + r @ _rot("x", a["WristYaw"]) @ np.array([0.025, 0, 0])
-        out.update({side + "Shoulder": shoulder, side + "Elbow": elbow, side + "Wrist": wrist,
-                    side + "Hand": hand})
-    return out
+def hits(image, colour, step=2):
+    return sum(1 for x in range(0, image.width(), step) for y in range(0, image.height(), step)
+               if QColor(image.pixel(x, y)) == colour)
 
 
-test_fk.__test__ = False  # a helper, not a test
+@pytest.fixture(scope="module")
+def feed():
+    return sample.feed_image()
 
 
-def feed_image():
-    """The photo with MediaPipe's skeleton drawn, as the skeletal model's feed looks."""
-    img = cv2.imread(str(PHOTO))
-    assert img is not None, f"{PHOTO} missing: install Debian's opencv-doc (scripts/setup.sh)"
-    import mediapipe as mp
-
-    with mp.solutions.pose.Pose(static_image_mode=True, model_complexity=1) as pose:
-        result = pose.process(cv2.cvtColor(img, cv2.COLOR_BGR2RGB))
-    assert result.pose_landmarks is not None
-    mp.solutions.drawing_utils.draw_landmarks(img, result.pose_landmarks,
-                                              mp.solutions.pose.POSE_CONNECTIONS)
-    return img
-
-
-@pytest.mark.parametrize("gui_overrides", [{"plot_window_s": 6.0}])
-def test_screenshot_with_sample_data(window, publisher, qtbot, monkeypatch):
+@pytest.mark.ros
+@pytest.mark.parametrize("gui_overrides", [{"plot_window_s": 4.0}])
+def test_screenshot_with_sample_data(window, publisher, qtbot, tmp_path, feed):
     w = window
-    try:
-        from peppertrace.core.pepper import forward_kinematics  # noqa: F401
-    except ImportError:
-        monkeypatch.setattr(stick_figure, "forward_kinematics", test_fk, raising=False)
-        monkeypatch.setattr("peppertrace.gui.main_window.figure_positions", test_fk)
-    w.resize(1600, 980)
+    w.resize(*WINDOW_SIZE)
     state = publisher("state_topic", String, latch=True)
     demos = publisher("demos_topic", String, latch=True)
+    status = publisher("skeletal_model_status_topic", String, latch=True)
     logs = publisher("gui_system_logs_topic", String)
-    feed = publisher("skeletal_model_feed_topic", Image)
+    image = publisher("skeletal_model_feed_topic", Image)
     cmd = publisher("joint_angles_topic", JointState)
     meas = publisher("joint_states_topic", JointState)
-    state.publish(String(data=json.dumps({
-        "states": ["Robot_Connected", "Camera_OK", "Demonstrating_PersonFound",
-                   "Logger_Recording", "Player_Stopped"],
-        "allowed": {"CONNECT": "already connected: press DISCONNECT first",
-                    "DISCONNECT": None, "START_DEMONSTRATE": "already demonstrating",
-                    "STOP_DEMONSTRATE": None, "RECORD": "cannot change what is recorded "
-                    "while recording", "START_RECORD": "already recording",
-                    "STOP_RECORD": None, "START_REPLAY": "cannot replay while recording",
-                    "STOP_REPLAY": "no replay running", "FILTER": None, "LIST_DEMOS": None,
-                    "DELETE_DEMO": None, "RENAME_DEMO": None},
-        "filter": "one_euro"})))
-    demos.publish(String(data=json.dumps([
-        {"name": "wave_hello", "date": "2025-01-06 10:12", "duration_s": 12.4,
-         "kinds": ["estimated_angles", "measured_angles"], "bags": ["wave_hello/a.bag"]},
-        {"name": "point_left", "date": "2025-01-06 10:20", "duration_s": 8.1,
-         "kinds": ["estimated_angles", "camera"], "bags": ["point_left/a.bag"]},
-        {"name": "demo_3", "date": "2025-01-06 10:31", "duration_s": 75.0,
-         "kinds": ["estimated_angles", "measured_angles", "skeleton_feed"],
-         "bags": ["demo_3/a.bag"]}])))
-    for line in ["[INFO] [Robot] Connected to 172.29.111.230:5995, arm controllers enabled",
-                 "[INFO] [Skeletal Model] Demonstrating: person found",
-                 "[INFO] [Skeletal Model] Filter set to one_euro",
-                 "[WARN] [Safety] LElbowRoll clamped to its limit -0.009 rad",
-                 "[INFO] [Data Logger] Recording demo_3 (estimated_angles, measured_angles, "
-                 "skeleton_feed) ...",
-                 "[ERROR] [Player] cannot replay while recording: press Record STOP first"]:
+    state_text, log_lines = sample.chart_session()
+    state.publish(String(data=state_text))
+    demos.publish(String(data=sample.write_demo_bags(tmp_path / "demos")))
+    status.publish(String(data='{"filter": "one_euro"}'))
+    for line in log_lines:
         logs.publish(String(data=line))
-    img = feed_image()
-    h, wd = img.shape[:2]
-    feed.publish(Image(height=h, width=wd, encoding="bgr8", step=3 * wd, data=img.tobytes()))
+    h, wd = feed.shape[:2]
+    image.publish(Image(height=h, width=wd, encoding="bgr8", step=3 * wd, data=feed.tobytes()))
 
     stop = threading.Event()
 
@@ -118,34 +71,56 @@ def test_screenshot_with_sample_data(window, publisher, qtbot, monkeypatch):
         while not stop.is_set():
             t = time.monotonic() - start
             if k % 5 in (0, 2, 4):  # 30 Hz of 50
-                cmd.publish(JointState(name=list(ARM_JOINTS), position=gesture(t).tolist()))
-            q = gesture(max(0.0, t - 0.15))
+                cmd.publish(JointState(name=list(ARM_JOINTS),
+                                       position=sample.commanded(t).tolist()))
             meas.publish(JointState(name=others + list(ARM_JOINTS),
-                                    position=list(OTHER_JOINTS_AT_REST.values()) + q.tolist()))
+                                    position=list(OTHER_JOINTS_AT_REST.values())
+                                    + sample.measured(t).tolist()))
             k += 1
             time.sleep(0.02)
     thread = threading.Thread(target=traffic, daemon=True)
     thread.start()
     try:
-        qtbot.wait(6500)
+        qtbot.waitUntil(lambda: len(w.bridge.measured) > 150 and w.feed.frames_shown >= 1
+                        and w.library.table.rowCount() == 4
+                        and len(w.log_view.lines()) == len(log_lines), timeout=15000)
+        qtbot.wait(300)
     finally:
         stop.set()
         thread.join(2)
-    assert len(w.log_view.lines()) == 6
-    assert w.feed.frames_shown >= 1
     assert w.stick.positions is not None
-    assert w.library.table.rowCount() == 3
+    assert w.filter_buttons["one_euro"].isChecked()
+    assert w.lights["recording"].colour == "ok"
     shot = w.grab().toImage()
-    out = REPO / "docs" / "gui.png"
-    out.parent.mkdir(exist_ok=True)
+    out = tmp_path / "gui.png"
     assert shot.save(str(out))
+    assert (shot.width(), shot.height()) == WINDOW_SIZE
+    # Not blank: many colours, the commanded curves and the stick figure's arms on screen.
+    assert colour_count(QImage(str(out))) > 500
+    assert hits(w.plots.grab().toImage(), COMMANDED) > 200
+    assert hits(w.stick.grab().toImage(), ARM_COLOURS["R"], step=1) > 50
 
-    # Not blank: many colours, and the plots' commanded colour is really on screen.
-    small = shot.scaled(400, 245)
-    colours = {small.pixel(x, y) for x in range(small.width()) for y in range(small.height())}
-    assert len(colours) > 500
-    target = QColor("#36c5f0")
-    plots = w.plots.grab().toImage()
-    hits = sum(1 for x in range(0, plots.width(), 2) for y in range(0, plots.height(), 2)
-               if QColor(plots.pixel(x, y)) == target)
-    assert hits > 200
+
+def test_docs_screenshot_command(tmp_path):
+    out = tmp_path / "shot.png"
+    env = {"PATH": "/usr/bin:/bin", "HOME": str(tmp_path), "QT_QPA_PLATFORM": "offscreen",
+           "PYTHONPATH": str(REPO / "src")}
+    run = subprocess.run([sys.executable, "-m", "peppertrace.gui.screenshot", str(out)],
+                         env=env, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert f"wrote {out} (1600x980)" in run.stdout
+    shot = QImage(str(out))
+    assert not shot.isNull() and (shot.width(), shot.height()) == WINDOW_SIZE
+    assert colour_count(shot) > 500
+    # The camera feed's skeleton (green lines of draw_skeleton, scaled and smoothed, so
+    # near that green) and the plots' commanded curves are drawn.
+    bgr = cv2.imread(str(out)).astype(int)
+    near = lambda rgb: np.all(np.abs(bgr - rgb[::-1]) <= 40, axis=2).sum()  # noqa: E731
+    assert near((0, 220, 0)) > 300
+    assert np.all(bgr == (0xf0, 0xc5, 0x36), axis=2).sum() > 800
+    # A folder that does not exist: a message, not a traceback.
+    bad = subprocess.run([sys.executable, "-m", "peppertrace.gui.screenshot",
+                          str(tmp_path / "no" / "such" / "x.png")],
+                         env=env, capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 1 and "cannot write" in bad.stderr
+    assert "Traceback" not in bad.stderr

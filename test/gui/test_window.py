@@ -122,7 +122,7 @@ def test_demo_library_replay_rename_delete(window, commands, publisher, qtbot, m
                                           ["wave_hello", "2"], ["wave_hello", "3"]]
     assert [row[3] for row in cells] == ["8.4 s", "12.4 s", "1 min 15.2 s", "recording..."]
     assert cells[2][4] == "estimated_angles, measured_angles"
-    assert cells[0][2].startswith("2025-01-06 ")
+    assert cells[0][2].startswith("2025-01-06 ") and len(cells[0][2]) == 16
     assert "demo_2_joint_states.bag" in lib.table.item(2, 0).toolTip()
 
     # The recording being written can be neither replayed nor its demo renamed.

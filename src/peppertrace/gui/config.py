@@ -8,6 +8,7 @@ import os
 
 from peppertrace.core.config import (ConfigError, check_config, describe as describe_schema,
                                      load_config, positive, ros_name)
+from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.record_topics import KINDS
 from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
 
@@ -37,7 +38,7 @@ def _shortcuts(value):
 def _key_bindings(value):
     try:
         KeyBindings(value)
-    except ValueError as exc:  # InterfaceError names the key or command at fault
+    except InterfaceError as exc:  # names the key or the command at fault
         return str(exc)
     return None
 

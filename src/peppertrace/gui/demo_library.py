@@ -59,9 +59,11 @@ class DemoLibrary(QWidget):
         self.table.setRowCount(len(self.recordings))
         for row, r in enumerate(self.recordings):
             length = "recording..." if r.active else model.format_duration(r.duration_s)
-            cells = (r.demo, str(r.index), r.date, length,
+            # "YYYY-MM-DD HH:MM:SS" without the seconds: room for what was recorded.
+            date = r.date[:16] if len(r.date) == 19 else r.date
+            cells = (r.demo, str(r.index), date, length,
                      ", ".join(model.summarise_whats(r.whats)))
-            tip = r.ref + "\n" + "\n".join(r.paths)
+            tip = f"{r.ref}, {r.date}\n" + "\n".join(r.paths)
             for col, text in enumerate(cells):
                 item = QTableWidgetItem(text)
                 item.setToolTip(tip)

@@ -61,6 +61,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", help="PNG file to write (e.g. docs/gui.png)")
     args = parser.parse_args(argv)
+    folder = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(folder):
+        print(f"screenshot: cannot write {args.out}: the folder {folder} does not exist",
+              file=sys.stderr)
+        return 1
     try:
         shot = render(args.out)
     except (OSError, RuntimeError) as exc:
