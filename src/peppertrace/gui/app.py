@@ -15,13 +15,29 @@ def create_window(config):
     return MainWindow(config, RosBridge(config))
 
 
-def ask_for_demos_once(window):
-    """Send LIST_DEMOS when the recorder's first state shows it is up (and allows it)."""
+def ask_for_demos_once(window, wait_s=10.0):
+    """Send LIST_DEMOS when the recorder's first state shows it is up (and allows it).
+
+    The state can arrive before the recorder has connected to our commands publisher, and
+    a command published then is lost: wait (up to `wait_s`) for a subscriber first.
+    """
+    poll = QTimer(window)
+    poll.setInterval(100)
+    tries = {"left": int(wait_s * 10)}
+
+    def try_send():
+        tries["left"] -= 1
+        if window.bridge.has_subscribers() or tries["left"] <= 0:
+            poll.stop()
+            window.send("LIST_DEMOS")
+
     def first_state(_text):
         window.bridge.state_received.disconnect(first_state)
         if window.state.received and window.state.refusal("LIST_DEMOS") is None:
-            window.send("LIST_DEMOS")
+            poll.timeout.connect(try_send)
+            poll.start()
     window.bridge.state_received.connect(first_state)
+    return poll
 
 
 def run(config, unit_test=False, step_s=1.0):

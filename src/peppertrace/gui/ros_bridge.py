@@ -123,6 +123,11 @@ class RosBridge(QObject):
             self.publisher.publish(String(data=command))
         return True
 
+    def has_subscribers(self):
+        """True once someone (the recorder) listens to our commands."""
+        with self._lock:
+            return not self._closed and self.publisher.get_num_connections() > 0
+
     def close(self):
         """Unregister everything; later callbacks and publishes are ignored."""
         with self._lock:

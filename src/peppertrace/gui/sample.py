@@ -152,6 +152,9 @@ class OfflineBridge(QObject):
         self.sent.append(command)
         return True
 
+    def has_subscribers(self):
+        return not self.closed
+
     def put_frame(self, bgr):
         self.frame.put(np.ascontiguousarray(bgr))
 
