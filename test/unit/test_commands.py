@@ -45,9 +45,9 @@ def test_accepted_forms(text, expected):
     ("RECORD[]", "nothing to record"),
     ("RECORD[a b]", "neither a data kind nor a topic"),
     ("RECORD[x", "use RECORD["),
-    ("START_RECORD,../../etc", "no '/' or '..'"),
-    ("START_RECORD,a/b", "no '/' or '..'"),
-    ("DELETE_DEMO,..", "no '/' or '..'"),
+    ("START_RECORD,../../etc", "without '..'"),
+    ("START_RECORD,a/b", "is not allowed"),
+    ("DELETE_DEMO,..", "without '..'"),
     ("RENAME_DEMO,a", "use RENAME_DEMO,<old>,<new>"),
     ("FILTER,", "use FILTER,<name>"),
     ("START_REPLAY,", "missing recording"),
@@ -85,7 +85,8 @@ def test_format_round_trips():
 
 def test_valid_name():
     assert valid_name("demo-1.v2") == "demo-1.v2"
-    for bad in ["", ".", "..", "a/b", "a\\b", "x" * 65, "-x", "a..b"]:
+    assert valid_name("x" * 100) == "x" * 100
+    for bad in ["", ".", "..", "a/b", "a\\b", "x" * 101, "-x", ".x", "a..b"]:
         with pytest.raises(CommandError):
             valid_name(bad)
 

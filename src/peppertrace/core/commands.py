@@ -16,9 +16,11 @@ accepted forms.
 import re
 from dataclasses import dataclass, field
 
+from .demo_library import check_name
+from .interfaces import InterfaceError
+
 MAX_LENGTH = 4096
 DEFAULT_PORT = 9559
-NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$")
 TOPIC = re.compile(r"^/?[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
 KIND = re.compile(r"^[a-z][a-z0-9_]*$")
 
@@ -74,11 +76,11 @@ def _fail(text, problem):
 
 
 def valid_name(name, what="name"):
-    """A demo name: letters, digits, '_', '-', '.'; no path separators, no '..'."""
-    if not isinstance(name, str) or not NAME.match(name) or ".." in name:
-        raise CommandError(f"bad {what} {_printable(str(name))[:60]!r}: use 1-64 letters, digits, "
-                           "'_', '-' or '.', starting with a letter or digit (no '/' or '..')")
-    return name
+    """A demo name, by the demo library's own rule (never a path, never '..')."""
+    try:
+        return check_name(name, what)
+    except InterfaceError as exc:
+        raise CommandError(str(exc)) from None
 
 
 def _port(text, raw):
