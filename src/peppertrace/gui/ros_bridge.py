@@ -11,12 +11,12 @@ import time
 
 import numpy as np
 import rospy
-from PyQt5.QtCore import QObject, pyqtSignal
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import String
 
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.gui.buffers import JointBuffer, LatestSlot, NameMapper, buffer_capacity
+from peppertrace.gui.bridge import Bridge
+from peppertrace.gui.buffers import NameMapper
 
 _CHANNELS = {"bgr8": 3, "rgb8": 3, "bgra8": 4, "rgba8": 4, "mono8": 1, "8UC1": 1, "8UC3": 3}
 
@@ -40,23 +40,11 @@ def image_to_bgr(msg):
     return np.ascontiguousarray(img)
 
 
-class RosBridge(QObject):
+class RosBridge(Bridge):
     """Subscribes and publishes on the configured topics of an already initialised node."""
 
-    log_received = pyqtSignal(str)
-    state_received = pyqtSignal(str)
-    demos_received = pyqtSignal(str)
-    skeletal_status_received = pyqtSignal(str)
-    #: (level, text) for problems found in the bridge itself, shown in the log box.
-    problem = pyqtSignal(str, str)
-
     def __init__(self, config, parent=None):
-        super().__init__(parent)
-        self.config = config
-        cap = buffer_capacity(config["plot_window_s"], config["max_sample_rate_hz"])
-        self.commanded = JointBuffer(cap, len(ARM_JOINTS))
-        self.measured = JointBuffer(cap, len(ARM_JOINTS))
-        self.frame = LatestSlot()
+        super().__init__(config, parent)
         self._cmd_names = NameMapper(ARM_JOINTS)
         self._meas_names = NameMapper(ARM_JOINTS)
         self._feed_error = None

@@ -16,11 +16,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PyQt5.QtCore import QObject, pyqtSignal
 
 from peppertrace.bench.gui_feed import gesture
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.gui.buffers import JointBuffer, LatestSlot, buffer_capacity
+from peppertrace.gui.bridge import Bridge
 
 PHOTO = Path("/usr/share/doc/opencv-doc/examples/data/messi5.jpg")
 LAG_S = 0.15
@@ -127,22 +126,11 @@ def fill_history(bridge, seconds, now=None):
             buffer.append(now - seconds + t, angles(t))
 
 
-class OfflineBridge(QObject):
+class OfflineBridge(Bridge):
     """RosBridge's signals and buffers without ROS; published commands are kept in `sent`."""
 
-    log_received = pyqtSignal(str)
-    state_received = pyqtSignal(str)
-    demos_received = pyqtSignal(str)
-    skeletal_status_received = pyqtSignal(str)
-    problem = pyqtSignal(str, str)
-
     def __init__(self, config, parent=None):
-        super().__init__(parent)
-        self.config = config
-        cap = buffer_capacity(config["plot_window_s"], config["max_sample_rate_hz"])
-        self.commanded = JointBuffer(cap, len(ARM_JOINTS))
-        self.measured = JointBuffer(cap, len(ARM_JOINTS))
-        self.frame = LatestSlot()
+        super().__init__(config, parent)
         self.sent = []
         self.closed = False
 
