@@ -26,7 +26,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, SetBoolResponse
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from ..core import skeletal_config
+from ..core import commands, skeletal_config
 from ..core.config import ConfigError, check_config
 from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
@@ -46,11 +46,16 @@ def load_node_config(path, overrides):
 
 
 def parse_filter_command(text):
-    """'FILTER,<name>' -> name; None for any other command (not ours)."""
-    head, _, rest = text.strip().partition(",")
-    if head.strip().upper() != "FILTER":
+    """'FILTER,<name>' -> name; None for any other command (not ours).
+
+    One grammar for every node (core.commands): a command that does not parse is the
+    recorder's to report, so it is not reported twice.
+    """
+    try:
+        cmd = commands.parse(text)
+    except commands.CommandError:
         return None
-    return rest.strip()
+    return cmd.args["name"] if cmd.name == "FILTER" else None
 
 
 class SkeletalModelNode:
@@ -76,9 +81,11 @@ class SkeletalModelNode:
         self._last_depth_wall = None
         self._colors_since_depth = 0
         self._camera_ok = None
+        self._camera_lock = threading.Lock()
         self._person = None
         self._mode = None
         self._reported = set()
+        self._bad_kinds = {}           # kind of bad frame -> how many (status: bad_frame_kinds)
         self._info_intrinsics = None
         self._info_size = None
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
@@ -128,6 +135,7 @@ class SkeletalModelNode:
 
     def report_once(self, kind, text):
         self.stats["bad_frames"] += 1
+        self._bad_kinds[kind] = self._bad_kinds.get(kind, 0) + 1
         if kind not in self._reported:
             self._reported.add(kind)
             self.log("WARN", f"{text} (such frames are skipped; this is reported once)")
@@ -282,6 +290,7 @@ class SkeletalModelNode:
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
     def _process(self, mode, color, depth_msg):
+        self._set_camera(True)
         try:
             bgr = self._to_bgr(color)
             if bgr is None:
@@ -347,7 +356,7 @@ class SkeletalModelNode:
                 "camera_ok": self._camera_ok, "frame_rate": self.frame_rate(),
                 "latency_p50_s": float(np.percentile(lat, 50)) if lat is not None else None,
                 "latency_p95_s": float(np.percentile(lat, 95)) if lat is not None else None,
-                "reported": sorted(self._reported)}
+                "reported": sorted(self._reported), "bad_frame_kinds": dict(self._bad_kinds)}
 
     def spin_once(self):
         self._publish_feed()
@@ -373,16 +382,28 @@ class SkeletalModelNode:
                 self.log("WARN", f"no images on {self.cfg['color_image_topic']} yet: is the "
                                  f"camera or video driver running?")
             return
-        silent = time.monotonic() - last > self.cfg["camera_timeout_s"]
-        if silent and self._camera_ok is not False:
-            self._camera_ok = False
-            self.event("camera_lost", f"camera lost: no images on {self.cfg['color_image_topic']} "
-                                      f"for {self.cfg['camera_timeout_s']} s", "WARN")
-        elif not silent and self._camera_ok is False:
-            self._camera_ok = True
-            self.event("camera_ok", "camera back: images arriving again")
-        elif not silent and self._camera_ok is None:
-            self._camera_ok = True
+        self._set_camera(time.monotonic() - last <= self.cfg["camera_timeout_s"])
+
+    def _set_camera(self, ok):
+        """camera_lost / camera_ok once per change, from the main loop or the worker.
+
+        Published under the lock so that the worker's person event for the first frame after
+        a gap always follows camera_ok: the statechart leaves CameraLost for PersonLost on
+        camera_ok and would miss a person_found that came first.
+        """
+        with self._camera_lock:
+            was = self._camera_ok
+            if ok == was:
+                return
+            self._camera_ok = ok
+            if not ok:
+                # Whoever is in view when the frames return is news for the statechart.
+                self._person = None
+                self.event("camera_lost", f"camera lost: no images on "
+                                          f"{self.cfg['color_image_topic']} for "
+                                          f"{self.cfg['camera_timeout_s']} s", "WARN")
+            elif was is False:
+                self.event("camera_ok", "camera back: images arriving again")
 
     def run(self):
         rate = rospy.Rate(self.cfg["feed_rate_hz"])

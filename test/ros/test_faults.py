@@ -1,0 +1,243 @@
+"""Fault tests of the running system (issue 8): real master, real nodes, real MediaPipe.
+
+Each test breaks one part the way it breaks in the field (a camera that stops, a robot
+bring-up that dies, a `rosbag record` killed with SIGKILL, frames that are wrong) and checks
+what the user sees (/peppertrace/state, /gui/system_logs, /skeletal_model/status) and what
+the robot gets (the arm controller topics, pepper_sim's /joint_states).
+The camera is the stub camera node on a real photo (opencv-doc's messi5.jpg, a man with his
+arms out) with a made constant depth plane; the robot is pepper_sim, started by the recorder
+itself (CONNECT,sim).
+"""
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rosbag
+
+from helpers import node_env, output, roslaunch, stop, wait_until
+
+pytestmark = pytest.mark.ros
+
+REPO = Path(__file__).resolve().parents[2]
+PHOTO = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg"
+LEFT = "/pepper_dcm/LeftArm_controller/command"
+RIGHT = "/pepper_dcm/RightArm_controller/command"
+ARM_NAMES = ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw",
+             "RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw")
+
+
+# --- processes -------------------------------------------------------------------------------
+def start_node(roscore, script, *args, log):
+    """A node executable of nodes/ in its own session, output to a file (never a pipe)."""
+    f = open(log, "w")
+    proc = subprocess.Popen([sys.executable, str(REPO / "nodes" / script), *args],
+                            env=node_env(roscore), stdout=f, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    proc.log_path = str(log)
+    f.close()
+    return proc
+
+
+def children(pid):
+    """Every process below `pid` (from /proc), as {pid: argv}."""
+    parents, argv = {}, {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                stat = f.read()
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                argv[int(entry)] = f.read().split(b"\0")
+        except OSError:
+            continue
+        parents[int(entry)] = int(stat.rsplit(")", 1)[1].split()[1])
+    out, todo = {}, [pid]
+    while todo:
+        p = todo.pop()
+        for c, pp in parents.items():
+            if pp == p and c not in out:
+                out[c] = [a.decode(errors="replace") for a in argv.get(c, []) if a]
+                todo.append(c)
+    return out
+
+
+def find_child(pid, predicate, what, timeout=10):
+    found = []
+
+    def look():
+        found[:] = [c for c, argv in children(pid).items() if predicate(argv)]
+        return bool(found)
+
+    wait_until(look, timeout, what)
+    return found[0]
+
+
+# --- the system, seen from the outside ----------------------------------------------------
+class Watch:
+    """Subscribes to what a user and the robot see; every message kept with its arrival time."""
+
+    def __init__(self, rospy):
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import String
+        from trajectory_msgs.msg import JointTrajectory
+        self.rospy = rospy
+        self.lock = threading.Lock()
+        self.msgs = {}
+        topics = {"/peppertrace/state": String, "/gui/system_logs": String,
+                  "/skeletal_model/status": String, "/peppertrace/skeletal_model/events": String,
+                  LEFT: JointTrajectory, RIGHT: JointTrajectory, "/joint_states": JointState}
+        self.subs = [rospy.Subscriber(t, cls, self._cb, callback_args=t, queue_size=200)
+                     for t, cls in topics.items()]
+        self.commands = rospy.Publisher("/gui/commands", String, queue_size=10)
+
+    def _cb(self, msg, topic):
+        with self.lock:
+            self.msgs.setdefault(topic, []).append((time.monotonic(), msg))
+
+    def get(self, topic, since=0.0):
+        with self.lock:
+            return [m for t, m in self.msgs.get(topic, []) if t >= since]
+
+    def times(self, topic, since=0.0):
+        with self.lock:
+            return [t for t, _ in self.msgs.get(topic, []) if t >= since]
+
+    def states(self):
+        got = self.get("/peppertrace/state")
+        return json.loads(got[-1].data)["states"] if got else []
+
+    def in_state(self, name):
+        return name in self.states()
+
+    def wait_state(self, name, timeout):
+        wait_until(lambda: self.in_state(name), timeout, f"state {name} (now {self.states()})")
+
+    def logs(self, since=0.0):
+        return [m.data for m in self.get("/gui/system_logs", since)]
+
+    def status(self):
+        got = self.get("/skeletal_model/status")
+        return json.loads(got[-1].data) if got else {}
+
+    def send(self, text):
+        wait_until(lambda: self.commands.get_num_connections() > 0, 30,
+                   "the recorder to subscribe to /gui/commands")
+        self.commands.publish(self.rospy_string(text))
+
+    def rospy_string(self, text):
+        from std_msgs.msg import String
+        return String(data=text)
+
+    def arm_positions(self, since=0.0):
+        """(n, 10) arm angles from pepper_sim's /joint_states."""
+        rows = []
+        for m in self.get("/joint_states", since):
+            named = dict(zip(m.name, m.position))
+            if all(n in named for n in ARM_NAMES):
+                rows.append([named[n] for n in ARM_NAMES])
+        return np.array(rows)
+
+    def close(self):
+        for s in self.subs:
+            s.unregister()
+        self.commands.unregister()
+
+
+@pytest.fixture
+def watch(rospy_node):
+    w = Watch(rospy_node)
+    yield w
+    w.close()
+
+
+def recorder(roscore, data):
+    return roslaunch(roscore, "demonstration_recorder.launch", f"data_dir:={data}")
+
+
+def connect_sim(watch, proc):
+    watch.wait_state("Robot_Disconnected", 60)
+    watch.send("CONNECT,sim")
+    try:
+        watch.wait_state("Robot_Connected_Idle", 60)
+    except AssertionError:
+        raise AssertionError(output(proc)[-4000:]) from None
+
+
+def stub_camera(roscore, tmp_path, name, count=10000, period=0.1):
+    return start_node(roscore, "stub_camera", f"__name:={name}", f"_image:={PHOTO}",
+                      f"_count:={count}", f"_period:={period}",
+                      log=tmp_path / f"{name}.log")
+
+
+def kill(proc, sig=signal.SIGINT, timeout=15):
+    if proc.poll() is None:
+        os.killpg(proc.pid, sig)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+
+
+# --- the camera stops mid-demonstration ------------------------------------------------------
+def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch, tmp_path):
+    skel = start_node(roscore, "skeletal_model", log=tmp_path / "skeletal.log")
+    rec = recorder(roscore, tmp_path / "data")
+    cam = stub_camera(roscore, tmp_path, "stub_camera_a")
+    cam2 = None
+    try:
+        connect_sim(watch, rec)
+        wait_until(lambda: watch.status().get("received", 0) > 0, 60, "frames at the skeletal model")
+        watch.send("START_DEMONSTRATE")
+        watch.wait_state("Robot_Connected_Demonstrating_Tracking", 60)
+        wait_until(lambda: len(watch.get(LEFT)) >= 5, 30, "arm commands while tracking")
+        time.sleep(1.0)  # the arms reach the photo's pose
+
+        cam.send_signal(signal.SIGKILL)     # the camera driver dies: no goodbye, no more frames
+        cam.wait(5)
+        t_dead = time.monotonic()
+        watch.wait_state("Robot_Connected_Demonstrating_CameraLost", 5)
+        lost_after = time.monotonic() - t_dead
+        print(f"camera lost shown {lost_after:.2f} s after the camera died")
+        assert any("[Skeletal Model] camera lost" in l for l in watch.logs(t_dead)), watch.logs(t_dead)
+        assert "camera_lost" in [m.data for m in watch.get("/peppertrace/skeletal_model/events",
+                                                           t_dead)]
+        # Holding: no command reaches the arms and pepper_sim's arms do not move.
+        t_hold = time.monotonic()
+        time.sleep(2.0)
+        assert watch.get(LEFT, t_hold) == [] and watch.get(RIGHT, t_hold) == []
+        held = watch.arm_positions(t_hold)
+        assert len(held) > 20, "pepper_sim publishes /joint_states at 50 Hz"
+        assert np.all(np.isfinite(held))
+        assert np.ptp(held, axis=0).max() < 1e-6, np.ptp(held, axis=0)
+        assert watch.in_state("Robot_Connected_Demonstrating_CameraLost")
+
+        t_back = time.monotonic()
+        cam2 = stub_camera(roscore, tmp_path, "stub_camera_b")
+        try:
+            watch.wait_state("Robot_Connected_Demonstrating_Tracking", 30)
+        except AssertionError as exc:
+            raise AssertionError(f"{exc}; logs since the camera came back: "
+                                 f"{watch.logs(t_back)}") from None
+        wait_until(lambda: len(watch.get(LEFT, t_back)) >= 3 and len(watch.get(RIGHT, t_back)) >= 3,
+                   30, "arm commands again")
+        for m in watch.get(LEFT, t_back) + watch.get(RIGHT, t_back):
+            assert all(math.isfinite(v) for v in m.points[0].positions)
+        assert any("[Skeletal Model] camera back" in l for l in watch.logs(t_back))
+    finally:
+        for p in (cam, cam2):
+            if p is not None:
+                kill(p)
+        out = stop(rec)
+        kill(skel)
+    assert "Traceback" not in out, out[-3000:]
+    assert "Traceback" not in Path(skel.log_path).read_text()
