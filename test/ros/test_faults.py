@@ -241,3 +241,91 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         kill(skel)
     assert "Traceback" not in out, out[-3000:]
     assert "Traceback" not in Path(skel.log_path).read_text()
+
+
+# --- the robot's bring-up dies mid-replay ---------------------------------------------------
+def write_arm_replay(directory, seconds=8.0, rate=20.0):
+    """A recording of both arm controller topics: a slow wave about the rest pose."""
+    import rospy
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    from peppertrace.core.pepper import LEFT_ARM_JOINTS, REST_VECTOR, RIGHT_ARM_JOINTS
+    directory.mkdir(parents=True)
+    paths = {LEFT: directory / "demo_1_pepper_dcm_LeftArm_controller_command.bag",
+             RIGHT: directory / "demo_1_pepper_dcm_RightArm_controller_command.bag"}
+    t0 = 1_700_000_000.0
+    for topic, names, sl in ((LEFT, LEFT_ARM_JOINTS, slice(0, 5)),
+                             (RIGHT, RIGHT_ARM_JOINTS, slice(5, 10))):
+        with rosbag.Bag(str(paths[topic]), "w") as bag:
+            for i in range(int(seconds * rate)):
+                t = i / rate
+                q = REST_VECTOR[sl].copy()
+                q[0] -= 0.4 + 0.3 * math.sin(2 * math.pi * 0.25 * t)   # shoulder pitch: arm up
+                msg = JointTrajectory(joint_names=list(names))
+                msg.header.stamp = rospy.Time.from_sec(t0 + t)
+                msg.points = [JointTrajectoryPoint(positions=list(q),
+                                                   time_from_start=rospy.Duration(1 / rate))]
+                bag.write(topic, msg, msg.header.stamp)
+    return paths
+
+
+def alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("victim", ["pepper_sim node", "bring-up roslaunch"])
+def test_robot_bringup_dies_mid_replay_closes_the_recording(roscore, watch, tmp_path, victim):
+    """SIGKILL the simulated robot's node (its roslaunch then ends: the node is required), or
+    the bring-up's roslaunch itself (its node is left running without a parent)."""
+    data = tmp_path / "data"
+    write_arm_replay(data / "wave")
+    rec = recorder(roscore, data)
+    try:
+        connect_sim(watch, rec)
+        watch.send("RECORD[measured_angles]")
+        watch.send("START_RECORD,during_fault")
+        watch.wait_state("Logger_Recording", 30)
+        t_rec = time.monotonic()
+        watch.send("START_REPLAY,wave")
+        watch.wait_state("Player_Replaying", 30)
+        t_replay = time.monotonic()
+        # Past the lead-in: the replay's own commands reach the arms.
+        wait_until(lambda: len(watch.get(LEFT, t_replay)) > 40, 30, "replayed arm commands")
+        assert watch.in_state("Player_Replaying")
+
+        sim = find_child(rec.pid, lambda argv: "__name:=pepper_sim" in argv, "the pepper_sim node")
+        launch = find_child(rec.pid, lambda argv: "pepper_sim.launch" in argv, "its roslaunch")
+        t_kill = time.monotonic()
+        os.kill(sim if victim == "pepper_sim node" else launch, signal.SIGKILL)
+        seen = len(watch.get("/joint_states", t_rec)) - len(watch.get("/joint_states", t_kill))
+        watch.wait_state("Robot_Disconnected", 15)
+        states = watch.states()
+        assert "Logger_NotRecording" in states and "Player_Stopped" in states, states
+        logs = watch.logs(t_kill)
+        reason = [l for l in logs if l.startswith("[ERROR] [Robot") and "Disconnected:" in l]
+        assert reason and "the simulated Pepper exited with code" in reason[0], logs
+        print(reason[0])
+        assert any("Recording stopped; written:" in l for l in logs), logs
+        # The replay ended with the robot: no arm command after the state said so.
+        time.sleep(1.0)
+        t_after = time.monotonic()
+        time.sleep(1.0)
+        assert watch.get(LEFT, t_after) == [] and watch.get(RIGHT, t_after) == []
+        # No robot process is left behind by the dead bring-up.
+        wait_until(lambda: not alive(sim) and not alive(launch), 10,
+                   f"the bring-up's processes to end (node {sim}, roslaunch {launch})")
+    finally:
+        out = stop(rec)
+    assert "Traceback" not in out, out[-3000:]
+    bags = sorted((data / "during_fault").iterdir())
+    assert [b.name for b in bags] == ["demo_1_joint_states.bag"], bags
+    with rosbag.Bag(str(bags[0])) as bag:
+        msgs = [m for _, m, _ in bag.read_messages(topics=["/joint_states"])]
+    # Everything pepper_sim published while recording is there, bar the last moments
+    # (the state reached Logger_Recording a little after the recorder subscribed).
+    assert seen > 20 and len(msgs) >= 0.9 * seen, (len(msgs), seen)
+    assert all(np.all(np.isfinite(m.position)) for m in msgs)

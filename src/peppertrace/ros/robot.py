@@ -33,33 +33,86 @@ def _tail(path, lines=3):
     return " | ".join(last)
 
 
-def stop_process(proc, timeout):
+def _proc_stat(pid):
+    """(parent pid, start time in clock ticks) of a live process, or None."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+    if fields[0] == "Z":
+        return None
+    return int(fields[1]), int(fields[19])
+
+
+def descendants(pid):
+    """{pid: start time} of every live process below `pid` (Linux /proc; {} elsewhere)."""
+    try:
+        entries = [int(e) for e in os.listdir("/proc") if e.isdigit()]
+    except OSError:
+        return {}
+    stats = {p: st for p in entries if (st := _proc_stat(p)) is not None}
+    out, todo = {}, [pid]
+    while todo:
+        parent = todo.pop()
+        for p, (ppid, start) in stats.items():
+            if ppid == parent and p not in out:
+                out[p] = start
+                todo.append(p)
+    return out
+
+
+def _signal_leftovers(known, sig):
+    """Signal the processes of `known` ({pid: start time}) that are still the same process."""
+    alive = []
+    for pid, start in known.items():
+        st = _proc_stat(pid)
+        if st is None or st[1] != start:
+            continue  # gone, or the pid now belongs to another process
+        try:
+            os.kill(pid, sig)
+            alive.append(pid)
+        except (ProcessLookupError, PermissionError):
+            pass
+    return alive
+
+
+def stop_process(proc, timeout, known=None):
     """Stop a child started in its own session: SIGINT, wait; SIGTERM, wait; then SIGKILL.
 
     roslaunch stops its nodes on SIGINT (as Ctrl-C does); the later signals go to the whole
-    process group so that no node outlives a roslaunch that hangs.
+    process group. roslaunch starts every node in a session of its own, so a node outlives
+    a roslaunch that was killed: `known` ({pid: start time}, from `descendants` while
+    roslaunch ran) names them, and they get the same signals.
     """
+    known = dict(known or {})
     if proc.poll() is None:
+        known.update(descendants(proc.pid))
         proc.send_signal(signal.SIGINT)
         try:
             proc.wait(timeout)
         except subprocess.TimeoutExpired:
             pass
     for sig, wait in ((signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
+        left = _signal_leftovers(known, sig)
         try:
             os.killpg(proc.pid, 0)
         except (ProcessLookupError, PermissionError):
-            break  # the group is gone: nothing left behind
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            break
+            if not left:
+                break  # the group and every node are gone: nothing left behind
+        else:
+            try:
+                os.killpg(proc.pid, sig)
+            except ProcessLookupError:
+                pass
         try:
             proc.wait(wait)
         except subprocess.TimeoutExpired:
             continue
-        # roslaunch is gone; give what is left of its group a moment, then check again.
-        time.sleep(0.2)
+        # roslaunch is gone; give what is left of its group and nodes a moment, then check.
+        deadline = time.monotonic() + (wait if left else 0.2)
+        while time.monotonic() < deadline and _signal_leftovers(known, 0):
+            time.sleep(0.05)
     return proc.poll()
 
 
@@ -83,6 +136,7 @@ class LaunchedRobotHandler(RobotHandler):
         self._lock = threading.Lock()
         self._stopping = threading.Event()
         self._watcher = None
+        self._nodes = {}      # {pid: start time} of the bring-up's processes (see stop_process)
         self.connected = False
 
     # --- what a subclass may change -------------------------------------------------------
@@ -151,6 +205,7 @@ class LaunchedRobotHandler(RobotHandler):
                                     stderr=subprocess.STDOUT, start_new_session=True)
         with self._lock:
             self.proc = proc
+            self._nodes = {}
             self.connected = False
             self._stopping.clear()
             self._watcher = threading.Thread(target=self._watch, args=(proc,), daemon=True,
@@ -171,7 +226,12 @@ class LaunchedRobotHandler(RobotHandler):
                 return
             self.post("connected")
             silence = self.cfg["silence_timeout_s"]
+            next_scan = 0.0
             while not self._stopping.wait(0.05):
+                if time.monotonic() >= next_scan and proc.poll() is None:
+                    # Nodes that start later (a slow driver) are found at the next scan.
+                    self._nodes.update(descendants(proc.pid))
+                    next_scan = time.monotonic() + 1.0
                 if proc.poll() is not None:
                     reason = f"{self.what} exited with code {proc.returncode}"
                     break
@@ -200,7 +260,7 @@ class LaunchedRobotHandler(RobotHandler):
             if time.monotonic() > deadline:
                 self._post_failed(f"no message on {topic} within "
                                   f"{self.cfg['ready_timeout_s']:g} s of starting {self.what}")
-                stop_process(proc, self.cfg["stop_timeout_s"])
+                stop_process(proc, self.cfg["stop_timeout_s"], self._nodes)
                 return
 
     def _post_failed(self, reason):
@@ -216,7 +276,8 @@ class LaunchedRobotHandler(RobotHandler):
             self._stopping.set()
             self.proc = None
         if proc is not None:
-            stop_process(proc, self.cfg["stop_timeout_s"])
+            stop_process(proc, self.cfg["stop_timeout_s"], self._nodes)
+            self._nodes = {}
         if watcher is not None and watcher is not threading.current_thread():
             watcher.join(5.0)
         self.connected = False
