@@ -329,3 +329,72 @@ def test_robot_bringup_dies_mid_replay_closes_the_recording(roscore, watch, tmp_
     # (the state reached Logger_Recording a little after the recorder subscribed).
     assert seen > 20 and len(msgs) >= 0.9 * seen, (len(msgs), seen)
     assert all(np.all(np.isfinite(m.position)) for m in msgs)
+
+
+# --- rosbag record killed with SIGKILL ------------------------------------------------------
+def test_record_killed_then_next_start_recovers_the_bag(roscore, rospy_node, watch, tmp_path):
+    """`rosbag record` and then the recorder itself die without a goodbye (a power cut of the
+    recording PC); the next start of the recorder reindexes the bag and says what it kept."""
+    import re
+
+    from std_msgs.msg import String
+    rospy = rospy_node
+    topic = "/fault_test/payload"
+    pub = rospy.Publisher(topic, String, queue_size=100)
+    sent = []
+    stop_pub = threading.Event()
+
+    def publish():
+        # 1 kB messages: several 16 kB chunks are complete on disk before the kill.
+        while not stop_pub.wait(0.02):
+            sent.append(len(sent))
+            pub.publish(String(data=f"{sent[-1]:06d}" + "x" * 1000))
+
+    data = tmp_path / "data"
+    rec = recorder(roscore, data)
+    rec2 = None
+    thread = threading.Thread(target=publish, daemon=True)
+    try:
+        watch.wait_state("Logger_NotRecording", 60)
+        thread.start()
+        watch.send(f"RECORD[{topic}]")
+        watch.send("START_RECORD,killed")
+        watch.wait_state("Logger_Recording", 30)
+        active = data / "killed" / "demo_1_fault_test_payload.bag.active"
+        wait_until(active.exists, 10, f"{active}")
+        time.sleep(2.0)
+        record = find_child(rec.pid, lambda argv: "-O" in argv and str(active)[:-7] in argv,
+                            "the rosbag record process")
+        t_kill = time.monotonic()
+        os.kill(record, signal.SIGKILL)
+        wait_until(lambda: any("stopped unexpectedly" in l for l in watch.logs(t_kill)), 10,
+                   "the recorder to notice")
+        assert any(l.startswith(f"[ERROR] [Data Logger] rosbag record for {topic} stopped "
+                                "unexpectedly") for l in watch.logs(t_kill))
+        node = find_child(rec.pid, lambda argv: "__name:=demonstration_recorder" in argv,
+                          "the recorder node")
+        os.kill(node, signal.SIGKILL)
+        rec.wait(15)   # the node is required: roslaunch ends with it
+        assert active.exists() and not active.with_suffix("").exists()
+
+        t_restart = time.monotonic()
+        rec2 = recorder(roscore, data)
+        wait_until(lambda: any("recovered" in l for l in watch.logs(t_restart)), 60,
+                   "the recovery report")
+    finally:
+        stop_pub.set()
+        pub.unregister()
+        stop(rec)
+        out = stop(rec2) if rec2 is not None else ""
+    [line] = [l for l in watch.logs(t_restart) if "recovered" in l]
+    bag_path = data / "killed" / "demo_1_fault_test_payload.bag"
+    assert line.startswith(f"[INFO] [Data Logger] recovered {bag_path} "), line
+    kept = int(re.search(r"kept (\d+) messages", line).group(1))
+    assert not active.exists()
+    with rosbag.Bag(str(bag_path)) as bag:
+        got = [int(m.data[:6]) for _, m, _ in bag.read_messages(topics=[topic])]
+    print(f"published {len(sent)}, recovered {kept}")
+    assert len(got) == kept and kept > 20
+    # What was kept is what was published, in order, without gaps.
+    assert got == list(range(got[0], got[0] + kept))
+    assert "Traceback" not in out, out[-3000:]
