@@ -398,3 +398,89 @@ def test_record_killed_then_next_start_recovers_the_bag(roscore, rospy_node, wat
     # What was kept is what was published, in order, without gaps.
     assert got == list(range(got[0], got[0] + kept))
     assert "Traceback" not in out, out[-3000:]
+
+
+# --- the skeletal model: no frames at all, then bad frames ------------------------------------
+def image_msg(array, encoding, stamp):
+    from sensor_msgs.msg import Image
+    a = np.ascontiguousarray(array)
+    msg = Image(height=a.shape[0], width=a.shape[1], encoding=encoding, is_bigendian=0,
+                step=a.strides[0], data=a.tobytes())
+    msg.header.stamp = stamp
+    msg.header.frame_id = "camera_color_optical_frame"
+    return msg
+
+
+BAD_FRAMES = {
+    # kind (the node's status key) -> (what the log line says, colour, depth)
+    "depth:depth image is all zeros": (
+        "depth image is all zeros", lambda bgr: (bgr, "bgr8"),
+        lambda bgr: (np.zeros(bgr.shape[:2], np.uint16), "16UC1")),
+    "depth:depth image holds only NaN/inf": (
+        "depth image holds only NaN/inf", lambda bgr: (bgr, "bgr8"),
+        lambda bgr: (np.full(bgr.shape[:2], np.nan, np.float32), "32FC1")),
+    # Colour and depth topics swapped in a launch file.
+    "color_encoding": (
+        "colour image encoding '16UC1' is not supported",
+        lambda bgr: (np.full(bgr.shape[:2], 2500, np.uint16), "16UC1"),
+        lambda bgr: (bgr, "bgr8")),
+    "depth_encoding": (
+        "depth image encoding 'mono8' is not supported", lambda bgr: (bgr, "bgr8"),
+        lambda bgr: (np.full(bgr.shape[:2], 250, np.uint8), "mono8")),
+    # Depth not aligned to colour: another resolution.
+    "depth_size": (
+        "differ: align depth to colour", lambda bgr: (bgr, "bgr8"),
+        lambda bgr: (np.full((bgr.shape[0] // 2, bgr.shape[1] // 2), 2500, np.uint16), "16UC1")),
+}
+REPEAT = 3
+
+
+def test_skeletal_model_without_frames_then_bad_frames(roscore, rospy_node, watch, tmp_path):
+    import cv2
+    from sensor_msgs.msg import Image
+    rospy = rospy_node
+    skel = start_node(roscore, "skeletal_model", "_start_enabled:=true",
+                      log=tmp_path / "skeletal.log")
+    pub_c = rospy.Publisher("/camera/color/image_raw", Image, queue_size=5)
+    pub_d = rospy.Publisher("/camera/aligned_depth_to_color/image_raw", Image, queue_size=5)
+    try:
+        # A dead camera driver: enabled, and not a single frame.
+        wait_until(lambda: any("no images on /camera/color/image_raw yet: is the camera or "
+                               "video driver running?" in l for l in watch.logs()), 60,
+                   "the no-frames message")
+        t = time.monotonic()
+        wait_until(lambda: len(watch.times("/skeletal_model/status", t)) >= 2, 10,
+                   "status while waiting for frames")
+        assert skel.poll() is None and watch.status()["enabled"] is True
+
+        # Frames that cannot be used, a real person in every colour image.
+        wait_until(lambda: pub_c.get_num_connections() > 0 and pub_d.get_num_connections() > 0,
+                   30, "the skeletal model to subscribe to the images")
+        bgr = cv2.resize(cv2.imread(PHOTO), (424, 240))
+        t_bad = time.monotonic()
+        for kind, (_, color, depth) in BAD_FRAMES.items():
+            for _ in range(REPEAT):
+                stamp = rospy.Time.now()
+                pub_d.publish(image_msg(*depth(bgr), stamp))
+                pub_c.publish(image_msg(*color(bgr), stamp))
+                time.sleep(0.3)   # slower than inference: every pair is processed, none dropped
+        total = len(BAD_FRAMES) * REPEAT
+        wait_until(lambda: watch.status().get("bad_frames", 0) >= total, 30,
+                   f"{total} bad frames counted")
+        time.sleep(1.2)  # one more status
+        status = watch.status()
+        logs = watch.logs(t_bad)
+        assert skel.poll() is None, "the skeletal model must survive bad frames"
+    finally:
+        pub_c.unregister()
+        pub_d.unregister()
+        kill(skel)
+    assert status["bad_frames"] == total, status
+    assert status["bad_frame_kinds"] == {k: REPEAT for k in BAD_FRAMES}, status
+    assert status["dropped"] == 0 and status["published"] == 0, status
+    for kind, (text, _, _) in BAD_FRAMES.items():
+        lines = [l for l in logs if text in l]
+        assert len(lines) == 1 and lines[0].startswith("[WARN] [Skeletal Model]"), (kind, logs)
+        assert "reported once" in lines[0]
+    assert watch.get(LEFT) == [] and watch.get(RIGHT) == []
+    assert "Traceback" not in Path(skel.log_path).read_text()
