@@ -233,6 +233,9 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         for m in watch.get(LEFT, t_back) + watch.get(RIGHT, t_back):
             assert all(math.isfinite(v) for v in m.points[0].positions)
         assert any("[Skeletal Model] camera back" in l for l in watch.logs(t_back))
+        # Depth came back with the colour: the frames after the gap are depth frames too.
+        assert not [l for l in watch.logs(t_back) if "mode world" in l], watch.logs(t_back)
+        assert watch.status()["mode"] == "depth"
     finally:
         for p in (cam, cam2):
             if p is not None:
@@ -484,3 +487,49 @@ def test_skeletal_model_without_frames_then_bad_frames(roscore, rospy_node, watc
         assert "reported once" in lines[0]
     assert watch.get(LEFT) == [] and watch.get(RIGHT) == []
     assert "Traceback" not in Path(skel.log_path).read_text()
+
+
+def test_depth_camera_back_after_a_gap_stays_in_depth_mode(roscore, rospy_node, watch, tmp_path):
+    """After a gap the first colour image may arrive before its depth: that is no plain video,
+    and no frame may be imitated from MediaPipe's world landmarks in between."""
+    import cv2
+    from sensor_msgs.msg import Image
+    rospy = rospy_node
+    skel = start_node(roscore, "skeletal_model", "_start_enabled:=true",
+                      log=tmp_path / "skeletal.log")
+    pub_c = rospy.Publisher("/camera/color/image_raw", Image, queue_size=5)
+    pub_d = rospy.Publisher("/camera/aligned_depth_to_color/image_raw", Image, queue_size=5)
+    bgr = cv2.resize(cv2.imread(PHOTO), (424, 240))
+    depth = np.full(bgr.shape[:2], 2500, np.uint16)
+
+    def burst(n):
+        for _ in range(n):
+            stamp = rospy.Time.now()
+            pub_c.publish(image_msg(bgr, "bgr8", stamp))
+            time.sleep(0.03)          # the depth image of a pair comes a little later
+            pub_d.publish(image_msg(depth, "16UC1", stamp))
+            time.sleep(0.2)
+
+    try:
+        wait_until(lambda: pub_c.get_num_connections() > 0 and pub_d.get_num_connections() > 0,
+                   60, "the skeletal model to subscribe to the images")
+        time.sleep(0.5)
+        burst(12)    # MediaPipe's first frames are slow: a few of these are dropped
+        wait_until(lambda: watch.status().get("published", 0) >= 3, 30,
+                   f"commands (status {watch.status()})")
+        time.sleep(2.5)   # the camera pauses: longer than depth_wait_s and camera_timeout_s
+        t_back = time.monotonic()
+        before = watch.status()["processed"]
+        burst(8)
+        wait_until(lambda: watch.status().get("processed", 0) >= before + 4, 30,
+                   "frames processed after the gap")
+        time.sleep(1.2)
+        logs = watch.logs()
+        status = watch.status()
+    finally:
+        pub_c.unregister()
+        pub_d.unregister()
+        kill(skel)
+    assert any("camera back" in l for l in watch.logs(t_back)), logs
+    assert not [l for l in logs if "mode world" in l], logs
+    assert status["mode"] == "depth", status

@@ -144,19 +144,23 @@ class SkeletalModelNode:
     def _on_color(self, msg):
         now = time.monotonic()
         self.stats["received"] += 1
-        if self._first_color_wall is None:
+        wait = self.cfg["depth_wait_s"]
+        if self._first_color_wall is None or now - self._last_color_wall > wait:
+            # A new stream (or the same camera after a gap): its depth gets depth_wait_s to
+            # arrive, as at the start; the gap itself is no sign of a plain video.
             self._first_color_wall = now
+            self._colors_since_depth = 0
         self._last_color_wall = now
         stamp = msg.header.stamp.to_sec()
         if stamp > 0:
             self._stamps.append(stamp)
         self._colors_since_depth += 1
-        depth_fresh = (self._last_depth_wall is not None
-                       and now - self._last_depth_wall < self.cfg["depth_wait_s"])
+        depth_fresh = self._last_depth_wall is not None and now - self._last_depth_wall < wait
         # A source that never sent depth is a plain video after a few frames; one whose depth
         # stopped gets depth_wait_s to come back before the mode changes.
-        waited = (now - (self._last_depth_wall or self._first_color_wall) >= self.cfg["depth_wait_s"]
-                  or (self._last_depth_wall is None and self._colors_since_depth > 5))
+        since = max(self._last_depth_wall or 0.0, self._first_color_wall)
+        no_depth_yet = self._last_depth_wall is None or self._last_depth_wall < self._first_color_wall
+        waited = now - since >= wait or (no_depth_yet and self._colors_since_depth > 5)
         if not depth_fresh and waited:
             self._offer(("world", msg, None))
 
