@@ -76,3 +76,19 @@ def rospy_node(roscore):
 
     rospy.init_node("peppertrace_test", anonymous=True, disable_signals=True)
     yield rospy
+
+
+# --- `make soak`: long runs only on request ------------------------------------------------
+def pytest_addoption(parser):
+    parser.addoption("--run-soak", action="store_true", default=False,
+                     help="run the soak tests (marked soak; minutes each: make soak)")
+
+
+def pytest_collection_modifyitems(config, items):
+    # Deselected, not skipped: a plain `make test` neither runs nor reports them as passed.
+    if config.getoption("--run-soak"):
+        return
+    soak = [item for item in items if item.get_closest_marker("soak")]
+    if soak:
+        config.hook.pytest_deselected(items=soak)
+        items[:] = [item for item in items if not item.get_closest_marker("soak")]

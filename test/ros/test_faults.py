@@ -98,6 +98,7 @@ class Watch:
         self.subs = [rospy.Subscriber(t, cls, self._cb, callback_args=t, queue_size=200)
                      for t, cls in topics.items()]
         self.commands = rospy.Publisher("/gui/commands", String, queue_size=10)
+        self._string = String
 
     def _cb(self, msg, topic):
         with self.lock:
@@ -131,11 +132,7 @@ class Watch:
     def send(self, text):
         wait_until(lambda: self.commands.get_num_connections() > 0, 30,
                    "the recorder to subscribe to /gui/commands")
-        self.commands.publish(self.rospy_string(text))
-
-    def rospy_string(self, text):
-        from std_msgs.msg import String
-        return String(data=text)
+        self.commands.publish(self._string(data=text))
 
     def arm_positions(self, since=0.0):
         """(n, 10) arm angles from pepper_sim's /joint_states."""
@@ -196,7 +193,8 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
     cam2 = None
     try:
         connect_sim(watch, rec)
-        wait_until(lambda: watch.status().get("received", 0) > 0, 60, "frames at the skeletal model")
+        wait_until(lambda: watch.status().get("received", 0) > 0, 60,
+                   "frames at the skeletal model")
         watch.send("START_DEMONSTRATE")
         watch.wait_state("Robot_Connected_Demonstrating_Tracking", 60)
         wait_until(lambda: len(watch.get(LEFT)) >= 5, 30, "arm commands while tracking")
@@ -208,7 +206,8 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         watch.wait_state("Robot_Connected_Demonstrating_CameraLost", 5)
         lost_after = time.monotonic() - t_dead
         print(f"camera lost shown {lost_after:.2f} s after the camera died")
-        assert any("[Skeletal Model] camera lost" in l for l in watch.logs(t_dead)), watch.logs(t_dead)
+        logs = watch.logs(t_dead)
+        assert any("[Skeletal Model] camera lost" in l for l in logs), logs
         assert "camera_lost" in [m.data for m in watch.get("/peppertrace/skeletal_model/events",
                                                            t_dead)]
         # Holding: no command reaches the arms and pepper_sim's arms do not move.

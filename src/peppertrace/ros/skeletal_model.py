@@ -159,7 +159,8 @@ class SkeletalModelNode:
         # A source that never sent depth is a plain video after a few frames; one whose depth
         # stopped gets depth_wait_s to come back before the mode changes.
         since = max(self._last_depth_wall or 0.0, self._first_color_wall)
-        no_depth_yet = self._last_depth_wall is None or self._last_depth_wall < self._first_color_wall
+        no_depth_yet = (self._last_depth_wall is None
+                        or self._last_depth_wall < self._first_color_wall)
         waited = now - since >= wait or (no_depth_yet and self._colors_since_depth > 5)
         if not depth_fresh and waited:
             self._offer(("world", msg, None))
