@@ -213,7 +213,9 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         # Holding: no command reaches the arms and pepper_sim's arms do not move.
         t_hold = time.monotonic()
         time.sleep(2.0)
-        assert watch.get(LEFT, t_hold) == [] and watch.get(RIGHT, t_hold) == []
+        late = watch.times(LEFT, t_hold) + watch.times(RIGHT, t_hold)
+        assert late == [], (f"{len(late)} arm commands {[round(t - t_dead, 2) for t in late]} s "
+                            f"after the camera died; status {watch.status()}")
         held = watch.arm_positions(t_hold)
         assert len(held) > 20, "pepper_sim publishes /joint_states at 50 Hz"
         assert np.all(np.isfinite(held))
