@@ -206,10 +206,11 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         watch.wait_state("Robot_Connected_Demonstrating_CameraLost", 5)
         lost_after = time.monotonic() - t_dead
         print(f"camera lost shown {lost_after:.2f} s after the camera died")
-        logs = watch.logs(t_dead)
-        assert any("[Skeletal Model] camera lost" in l for l in logs), logs
-        assert "camera_lost" in [m.data for m in watch.get("/peppertrace/skeletal_model/events",
-                                                           t_dead)]
+        # The recorder's own frame watcher and the skeletal model both tell: either may be first.
+        wait_until(lambda: any("[Skeletal Model] camera lost" in l for l in watch.logs(t_dead)),
+                   5, "the skeletal model's camera lost message")
+        wait_until(lambda: "camera_lost" in [m.data for m in watch.get(
+            "/peppertrace/skeletal_model/events", t_dead)], 5, "the camera_lost event")
         # Holding: no command reaches the arms and pepper_sim's arms do not move.
         t_hold = time.monotonic()
         time.sleep(2.0)
@@ -219,7 +220,8 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         held = watch.arm_positions(t_hold)
         assert len(held) > 20, "pepper_sim publishes /joint_states at 50 Hz"
         assert np.all(np.isfinite(held))
-        assert np.ptp(held, axis=0).max() < 1e-6, np.ptp(held, axis=0)
+        # pepper_sim may still finish the last commanded step (speed-limited): under 0.6 deg.
+        assert np.ptp(held, axis=0).max() < 0.01, np.ptp(held, axis=0)
         assert watch.in_state("Robot_Connected_Demonstrating_CameraLost")
 
         t_back = time.monotonic()
