@@ -89,7 +89,7 @@ class SkeletalModelNode:
         self._info_intrinsics = None
         self._info_size = None
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
-                      "untracked": 0, "bad_frames": 0}
+                      "untracked": 0, "bad_frames": 0, "stale": 0}
         self._latency = deque(maxlen=300)
         self._started = time.monotonic()
 
@@ -178,7 +178,7 @@ class SkeletalModelNode:
                 return
             if self._slot is not None:
                 self.stats["dropped"] += 1
-            self._slot = item
+            self._slot = item + (time.monotonic(),)
             self._cond.notify()
 
     def _on_info(self, msg):
@@ -294,7 +294,20 @@ class SkeletalModelNode:
                 self.log("INFO", f"mode world: no depth on {self.cfg['depth_image_topic']} for "
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
-    def _process(self, mode, color, depth_msg):
+    def _stale(self, arrived):
+        """A frame from before the camera was declared lost (it waited behind a slow
+        inference): a command from it would move the arms after the statechart said hold,
+        and it must not declare the camera back. Call with _camera_lock held."""
+        if (self._camera_ok is not False
+                or time.monotonic() - arrived <= self.cfg["camera_timeout_s"]):
+            return False
+        self.stats["stale"] += 1
+        return True
+
+    def _process(self, mode, color, depth_msg, arrived):
+        with self._camera_lock:
+            if self._stale(arrived):
+                return
         self._set_camera(True)
         try:
             bgr = self._to_bgr(color)
@@ -325,7 +338,10 @@ class SkeletalModelNode:
                 why = "nobody in view" if res.pose is None else "an arm or hip landmark is missing"
                 self.event("person_lost", f"person lost ({why}): holding the last command")
             return
-        self.publish_command(res.command, color.header.stamp)
+        with self._camera_lock:   # atomic with camera_lost: no command after it
+            if self._stale(arrived):
+                return
+            self.publish_command(res.command, color.header.stamp)
         if self._person is not True:
             self._person = True
             self.event("person_found", "person found: imitating")
