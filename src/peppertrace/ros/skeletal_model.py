@@ -26,7 +26,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, SetBoolResponse
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from ..core import skeletal_config
+from ..core import commands, skeletal_config
 from ..core.config import ConfigError, check_config
 from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
@@ -80,11 +80,16 @@ def image_view(msg, dtype, channels):
 
 
 def parse_filter_command(text):
-    """'FILTER,<name>' -> name; None for any other command (not ours)."""
-    head, _, rest = text.strip().partition(",")
-    if head.strip().upper() != "FILTER":
+    """'FILTER,<name>' -> name; None for any other command (not ours).
+
+    One grammar for every node (core.commands): a command that does not parse is the
+    recorder's to report, so it is not reported twice.
+    """
+    try:
+        cmd = commands.parse(text)
+    except commands.CommandError:
         return None
-    return rest.strip()
+    return cmd.args["name"] if cmd.name == "FILTER" else None
 
 
 class SkeletalModelNode:
@@ -109,13 +114,16 @@ class SkeletalModelNode:
         self._last_depth_wall = None
         self._colors_since_depth = 0
         self._camera_ok = None
+        self._camera_lock = threading.Lock()
         self._person = None
         self._mode = None
         self._reported = set()
+        self._bad_kinds = {}           # kind of bad frame -> how many (status: bad_frame_kinds)
         self._info_intrinsics = None
         self._info_size = None
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
-                      "untracked": 0, "bad_frames": 0, "work_s": 0.0, "inference_s": 0.0}
+                      "untracked": 0, "bad_frames": 0, "stale": 0, "work_s": 0.0,
+                      "inference_s": 0.0}
         self._latency = deque(maxlen=300)
         self._timing = deque(maxlen=300)
         self._started = time.monotonic()
@@ -166,6 +174,7 @@ class SkeletalModelNode:
 
     def report_once(self, kind, text):
         self.stats["bad_frames"] += 1
+        self._bad_kinds[kind] = self._bad_kinds.get(kind, 0) + 1
         if kind not in self._reported:
             self._reported.add(kind)
             self.log("WARN", f"{text} (such frames are skipped; this is reported once)")
@@ -174,19 +183,24 @@ class SkeletalModelNode:
     def _on_color(self, msg):
         now = time.monotonic()
         self.stats["received"] += 1
-        if self._first_color_wall is None:
+        wait = self.cfg["depth_wait_s"]
+        if self._first_color_wall is None or now - self._last_color_wall > wait:
+            # A new stream (or the same camera after a gap): its depth gets depth_wait_s to
+            # arrive, as at the start; the gap itself is no sign of a plain video.
             self._first_color_wall = now
+            self._colors_since_depth = 0
         self._last_color_wall = now
         stamp = msg.header.stamp.to_sec()
         if stamp > 0:
             self._stamps.append(stamp)
         self._colors_since_depth += 1
-        depth_fresh = (self._last_depth_wall is not None
-                       and now - self._last_depth_wall < self.cfg["depth_wait_s"])
+        depth_fresh = self._last_depth_wall is not None and now - self._last_depth_wall < wait
         # A source that never sent depth is a plain video after a few frames; one whose depth
         # stopped gets depth_wait_s to come back before the mode changes.
-        waited = (now - (self._last_depth_wall or self._first_color_wall) >= self.cfg["depth_wait_s"]
-                  or (self._last_depth_wall is None and self._colors_since_depth > 5))
+        since = max(self._last_depth_wall or 0.0, self._first_color_wall)
+        no_depth_yet = (self._last_depth_wall is None
+                        or self._last_depth_wall < self._first_color_wall)
+        waited = now - since >= wait or (no_depth_yet and self._colors_since_depth > 5)
         if not depth_fresh and waited:
             self._offer(("world", msg, None, now))
 
@@ -203,7 +217,7 @@ class SkeletalModelNode:
                 return
             if self._slot is not None:
                 self.stats["dropped"] += 1
-            self._slot = item
+            self._slot = item + (time.monotonic(),)
             self._cond.notify()
 
     def _on_info(self, msg):
@@ -322,8 +336,22 @@ class SkeletalModelNode:
                 self.log("INFO", f"mode world: no depth on {self.cfg['depth_image_topic']} for "
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
+    def _stale(self, arrived):
+        """A frame from before the camera was declared lost (it waited behind a slow
+        inference): a command from it would move the arms after the statechart said hold,
+        and it must not declare the camera back. Call with _camera_lock held."""
+        if (self._camera_ok is not False
+                or time.monotonic() - arrived <= self.cfg["camera_timeout_s"]):
+            return False
+        self.stats["stale"] += 1
+        return True
+
     def _process(self, mode, color, depth_msg, received):
         t_start = time.monotonic()
+        with self._camera_lock:
+            if self._stale(received):
+                return
+        self._set_camera(True)
         try:
             img, order = self._to_color(color)
             if img is None:
@@ -346,7 +374,7 @@ class SkeletalModelNode:
         with self._feed_lock:
             self._feed = (img, order, res.pose, res.tracked, color.header)
             self._feed_seq += 1
-        self._handle_result(res, color.header.stamp)
+        self._handle_result(res, color.header.stamp, received)
         t_end = time.monotonic()
         # Seconds per stage; "transport" is camera stamp -> our callback (same clock only).
         transport = rospy.get_time() - (t_end - received) - stamp
@@ -358,7 +386,7 @@ class SkeletalModelNode:
                              t_processed - t_converted - inference, t_end - t_processed,
                              t_end - received))
 
-    def _handle_result(self, res, stamp):
+    def _handle_result(self, res, stamp, received):
         if res.problem:
             self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
         if res.command is None:
@@ -368,7 +396,10 @@ class SkeletalModelNode:
                 why = "nobody in view" if res.pose is None else "an arm or hip landmark is missing"
                 self.event("person_lost", f"person lost ({why}): holding the last command")
             return
-        self.publish_command(res.command, stamp)
+        with self._camera_lock:   # atomic with camera_lost: no command after it
+            if self._stale(received):
+                return
+            self.publish_command(res.command, stamp)
         if self._person is not True:
             self._person = True
             self.event("person_found", "person found: imitating")
@@ -417,7 +448,7 @@ class SkeletalModelNode:
                 "latency_p95_s": float(np.percentile(lat, 95)) if lat is not None else None,
                 "timing_ms": self.timing(), "inference_threads": est.threads,
                 "thread_switches": est.chooser.switches if est.chooser else 0,
-                "reported": sorted(self._reported)}
+                "reported": sorted(self._reported), "bad_frame_kinds": dict(self._bad_kinds)}
 
     def spin_once(self):
         self._publish_feed()
@@ -450,16 +481,28 @@ class SkeletalModelNode:
                 self.log("WARN", f"no images on {self.cfg['color_image_topic']} yet: is the "
                                  f"camera or video driver running?")
             return
-        silent = time.monotonic() - last > self.cfg["camera_timeout_s"]
-        if silent and self._camera_ok is not False:
-            self._camera_ok = False
-            self.event("camera_lost", f"camera lost: no images on {self.cfg['color_image_topic']} "
-                                      f"for {self.cfg['camera_timeout_s']} s", "WARN")
-        elif not silent and self._camera_ok is False:
-            self._camera_ok = True
-            self.event("camera_ok", "camera back: images arriving again")
-        elif not silent and self._camera_ok is None:
-            self._camera_ok = True
+        self._set_camera(time.monotonic() - last <= self.cfg["camera_timeout_s"])
+
+    def _set_camera(self, ok):
+        """camera_lost / camera_ok once per change, from the main loop or the worker.
+
+        Published under the lock so that the worker's person event for the first frame after
+        a gap always follows camera_ok: the statechart leaves CameraLost for PersonLost on
+        camera_ok and would miss a person_found that came first.
+        """
+        with self._camera_lock:
+            was = self._camera_ok
+            if ok == was:
+                return
+            self._camera_ok = ok
+            if not ok:
+                # Whoever is in view when the frames return is news for the statechart.
+                self._person = None
+                self.event("camera_lost", f"camera lost: no images on "
+                                          f"{self.cfg['color_image_topic']} for "
+                                          f"{self.cfg['camera_timeout_s']} s", "WARN")
+            elif was is False:
+                self.event("camera_ok", "camera back: images arriving again")
 
     def run(self):
         rate = rospy.Rate(self.cfg["feed_rate_hz"])
