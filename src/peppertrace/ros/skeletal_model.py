@@ -217,7 +217,7 @@ class SkeletalModelNode:
                 return
             if self._slot is not None:
                 self.stats["dropped"] += 1
-            self._slot = item + (time.monotonic(),)
+            self._slot = item   # (mode, color, depth, monotonic receive time)
             self._cond.notify()
 
     def _on_info(self, msg):
