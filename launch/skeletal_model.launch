@@ -24,6 +24,7 @@
   <arg name="video_fps" default="0"/>   <!-- 0: the recorded rate (image folders: 15) -->
   <arg name="video_loop" default="false"/>
   <arg name="video_max_frames" default="0"/>   <!-- 0: every frame -->
+  <arg name="video_width" default="0"/>   <!-- 0: as recorded; else scaled to this width -->
 
   <node name="skeletal_model" pkg="peppertrace" type="skeletal_model" required="true"
         output="screen">
@@ -47,6 +48,7 @@
       <param name="fps" value="$(arg video_fps)"/>
       <param name="loop" value="$(arg video_loop)"/>
       <param name="max_frames" value="$(arg video_max_frames)"/>
+      <param name="width" value="$(arg video_width)"/>
     </node>
     <!-- realsense2_camera where it is installed, else our pyrealsense2 node (same topics). -->
     <node if="$(eval video == '')" name="camera" pkg="peppertrace" type="realsense_camera"

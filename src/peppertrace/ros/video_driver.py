@@ -6,7 +6,9 @@ colour (16UC1 millimetres) and CameraInfo; a plain video or an image folder give
 stamped with the time they are published, like a live camera's.
 
 Parameters: ~path (required), ~fps (0: the recorded rate; image folders 15), ~loop (false),
-~max_frames (0: all), ~color_topic, ~depth_topic, ~info_topic, ~frame_id.
+~max_frames (0: all), ~width (0: as recorded; else frames are scaled to this width, keeping
+the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherwise),
+~color_topic, ~depth_topic, ~info_topic, ~frame_id.
 """
 import sys
 import time
@@ -16,6 +18,7 @@ import rospy
 from cv_bridge import CvBridge
 from sensor_msgs.msg import CameraInfo, Image
 
+from ..core.depth import scale_intrinsics
 from ..sources import SourceError, open_source
 
 
@@ -38,6 +41,51 @@ def depth_in_millimetres(depth, scale):
         return depth.astype(np.uint16, copy=False)
     mm = np.rint(depth.astype(np.float32) * (scale * 1000.0))
     return np.clip(mm, 0, 65535).astype(np.uint16)
+
+
+def resize_frame(frame, width):
+    """The frame scaled to `width` pixels wide (aspect kept), intrinsics and depth with it."""
+    import cv2
+    h, w = frame.bgr.shape[:2]
+    if not width or width == w:
+        return frame
+    size = (int(width), max(1, int(round(h * width / w))))
+    bgr = cv2.resize(frame.bgr, size, interpolation=cv2.INTER_AREA)
+    # Nearest neighbour: averaging depth across an edge makes points that exist nowhere.
+    depth = (None if frame.depth is None
+             else cv2.resize(frame.depth, size, interpolation=cv2.INTER_NEAREST))
+    intr = (None if frame.intrinsics is None
+            else scale_intrinsics(frame.intrinsics, (w, h), size))
+    return frame._replace(bgr=bgr, depth=depth, intrinsics=intr)
+
+
+# A looped clip is decoded once and replayed from memory up to this size (decoding a 1080p
+# video at 60 fps takes most of a core that inference needs).
+LOOP_CACHE_BYTES = 512 * 2 ** 20
+
+
+class FrameCache:
+    """The first pass of a looped source, kept to play again without decoding."""
+
+    def __init__(self, fps, limit=LOOP_CACHE_BYTES):
+        self.fps, self.limit = fps, limit
+        self.frames, self.bytes, self.full = [], 0, False
+
+    def keep(self, frame):
+        if self.full:
+            return
+        self.bytes += frame.bgr.nbytes + (0 if frame.depth is None else frame.depth.nbytes)
+        if self.bytes > self.limit:
+            self.full, self.frames = True, []
+        else:
+            self.frames.append(frame)
+
+    @property
+    def usable(self):
+        return not self.full and bool(self.frames)
+
+    def __iter__(self):
+        return iter(self.frames)
 
 
 def play(source, publish, fps=None, stop=lambda: False):
@@ -64,6 +112,11 @@ def main():
     loop = bool(rospy.get_param("~loop", False))
     max_frames = int(rospy.get_param("~max_frames", 0)) or None
     frame_id = rospy.get_param("~frame_id", "camera_color_optical_frame")
+    width = int(rospy.get_param("~width", 0))
+    if width < 0 or 0 < width < 16:
+        rospy.logfatal(f"video_driver: ~width {width} is not a frame width: use 0 (as recorded) "
+                       "or at least 16 pixels")
+        return 1
     if not path:
         rospy.logfatal("video_driver: no ~path given: pass video:=/path/to/file (a RealSense "
                        ".bag, a video or a folder of images)")
@@ -98,7 +151,11 @@ def main():
         time.sleep(0.05)
     time.sleep(0.2)
     total = 0
+    cache = None
     while not rospy.is_shutdown():
+        if cache is not None and cache.usable:
+            total += play(cache, publish, fps, rospy.is_shutdown)
+            continue
         try:
             source = open_source(path, fps=fps, max_frames=max_frames)
         except SourceError as exc:
@@ -107,9 +164,18 @@ def main():
         with source:
             if total == 0:
                 mode = "depth" if source.has_depth else "no depth: world landmarks"
-                rospy.loginfo(f"video_driver: playing {source.describe()} ({mode})")
+                rospy.loginfo(f"video_driver: playing {source.describe()} ({mode})"
+                              + (f", scaled to {width} px wide" if width else ""))
+            if loop and cache is None:
+                cache = FrameCache(source.fps)
+            keep = cache.keep if cache is not None and not cache.full else (lambda f: None)
+
+            def resized(frame):
+                frame = resize_frame(frame, width)
+                keep(frame)
+                publish(frame)
             try:
-                total += play(source, publish, fps, rospy.is_shutdown)
+                total += play(source, resized, fps, rospy.is_shutdown)
             except SourceError as exc:
                 rospy.logerr(f"video_driver: {exc}")
                 return 1
