@@ -84,6 +84,7 @@ class SkeletalModelNode:
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
                       "untracked": 0, "bad_frames": 0}
         self._latency = deque(maxlen=300)
+        self._done_at = deque(maxlen=30)    # monotonic end times of the latest inferences
         self._started = time.monotonic()
 
         c = cfg
@@ -204,6 +205,13 @@ class SkeletalModelNode:
         return SetBoolResponse(success=True, message="enabled" if req.data else "disabled")
 
     # --- worker ------------------------------------------------------------------------------
+    def processing_rate(self):
+        """Frames through the pipeline per second, over the latest ones (None while idle)."""
+        done = list(self._done_at)
+        if len(done) < 3 or not self._enabled or time.monotonic() - done[-1] > 1.0:
+            return None
+        return float((len(done) - 1) / (done[-1] - done[0])) if done[-1] > done[0] else None
+
     def frame_rate(self):
         if len(self._stamps) < 3:
             return None
@@ -299,8 +307,9 @@ class SkeletalModelNode:
         intr = self._intrinsics(bgr.shape[1], bgr.shape[0]) if depth is not None else None
         res = self.pipeline.process(bgr, stamp, depth, scale, intr)
         self.stats["processed"] += 1
+        self._done_at.append(time.monotonic())
         with self._feed_lock:
-            self._feed = (bgr, res.pose, res.tracked)
+            self._feed = (bgr, res.pose, res.tracked, color.header)
             self._feed_seq += 1
         if res.problem:
             self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
@@ -345,6 +354,7 @@ class SkeletalModelNode:
                 "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
                 "refused": counts["refused"], "person": self._person,
                 "camera_ok": self._camera_ok, "frame_rate": self.frame_rate(),
+                "processing_fps": self.processing_rate(),
                 "latency_p50_s": float(np.percentile(lat, 50)) if lat is not None else None,
                 "latency_p95_s": float(np.percentile(lat, 95)) if lat is not None else None,
                 "reported": sorted(self._reported)}
@@ -358,12 +368,16 @@ class SkeletalModelNode:
         with self._feed_lock:
             if self._feed is None or self._feed_seq == self._feed_sent:
                 return
-            bgr, pose, tracked = self._feed
+            bgr, pose, tracked, header = self._feed
             self._feed_sent = self._feed_seq
         if not self._enabled or self.pub_feed.get_num_connections() == 0:
             return
         img = draw_skeleton(bgr, pose, self.cfg["min_visibility"], tracked)
-        self.pub_feed.publish(self.bridge.cv2_to_imgmsg(img, "bgr8"))
+        msg = self.bridge.cv2_to_imgmsg(img, "bgr8")
+        # The camera's stamp: a feed image and the command made from it share it, so a
+        # recording can show each command beside the frame it came from.
+        msg.header = header
+        self.pub_feed.publish(msg)
 
     def _watch_camera(self):
         last = self._last_color_wall
