@@ -1,0 +1,260 @@
+"""`make demo` / `python -m peppertrace.demo`: the whole system on a real recording, no robot.
+
+Starts a private roscore (its own port, ROS_HOME and logs inside the report folder), records
+the run's topics with `rosbag record`, runs launch/demo.launch (video driver on the sample
+video of a real person, skeletal model, demonstration recorder, simulated Pepper through
+CONNECT,sim, and the demo_script node's scripted sequence, or the GUI with --gui), then
+writes the report: the recording's bags, angles.png, contact_sheet.png and summary.json.
+The last line of the output names summary.json.
+"""
+import argparse
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from datetime import datetime
+from pathlib import Path
+
+from peppertrace.paths import package_root
+
+DEFAULT_VIDEO = Path(".cache") / "samples" / "pose2sim" / "videos" / "cam01.mp4"
+# 60 frames of 60 fps video: one second, played over and over.
+QUICK = {"video_max_frames": 60, "record_s": 2.0}
+
+
+class DemoError(RuntimeError):
+    pass
+
+
+def say(text):
+    print(f"[demo] {text}", flush=True)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def ros_env(out, port, root):
+    env = dict(os.environ)
+    venv_bin = root / ".venv" / "bin"
+    env.update({
+        "ROS_MASTER_URI": f"http://127.0.0.1:{port}",
+        "ROS_IP": "127.0.0.1",
+        "ROS_HOME": str(out / "ros_home"),
+        "ROS_LOG_DIR": str(out / "logs"),
+        "ROS_PACKAGE_PATH": os.pathsep.join(
+            p for p in [str(root), env.get("ROS_PACKAGE_PATH", "/usr/share")] if p),
+        "PYTHONUNBUFFERED": "1",
+        "PYTHONPATH": os.pathsep.join(p for p in [str(root / "src"), env.get("PYTHONPATH", "")] if p),
+    })
+    if venv_bin.is_dir():
+        env["PATH"] = f"{venv_bin}{os.pathsep}{env.get('PATH', '')}"
+    env.pop("ROS_HOSTNAME", None)
+    return env
+
+
+def start(argv, env, log):
+    """A child in its own session with its output in `log` (a pipe nobody reads blocks it)."""
+    f = open(log, "w")
+    return subprocess.Popen(argv, env=env, stdin=subprocess.DEVNULL, stdout=f,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def stop(proc, timeout=20):
+    """SIGINT to the group (Ctrl-C), then SIGTERM, then SIGKILL."""
+    for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 5), (signal.SIGKILL, 5)):
+        if proc.poll() is not None:
+            return proc.returncode
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return proc.poll()
+        try:
+            proc.wait(wait)
+        except subprocess.TimeoutExpired:
+            continue
+    return proc.poll()
+
+
+def wait_master(env, proc, timeout=30):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise DemoError(f"roscore exited with code {proc.returncode}: see its log")
+        out = subprocess.run(["rosparam", "get", "/run_id"], env=env, capture_output=True)
+        if out.returncode == 0:
+            return
+        time.sleep(0.2)
+    raise DemoError(f"roscore did not answer within {timeout} s")
+
+
+def follow(path, stop_event, marker="[Demo Script]"):
+    """Print the scripted steps as they happen (lines of the launch log with `marker`)."""
+    pos = 0
+    while not stop_event.is_set():
+        try:
+            with open(path, errors="replace") as f:
+                f.seek(pos)
+                chunk = f.read()
+                pos = f.tell()
+        except OSError:
+            chunk = ""
+        for line in chunk.splitlines():
+            if marker in line:
+                print("  " + line[line.index(marker):], flush=True)
+        stop_event.wait(0.2)
+
+
+def record_run(env, bag, log):
+    from peppertrace.demo_report import RUN_BAG_TOPICS
+    return start(["rosbag", "record", "--lz4", "-O", str(bag), *RUN_BAG_TOPICS], env, log)
+
+
+def stop_rosbag(proc, bag, timeout=15):
+    """SIGINT from Python (FACTS: a shell's SIGINT makes rosbag print a TypeError), then wait
+    for the .active file to be renamed."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    deadline = time.monotonic() + timeout
+    active = Path(str(bag) + ".active")
+    while time.monotonic() < deadline and (proc.poll() is None or active.exists()):
+        time.sleep(0.1)
+    stop(proc, 2)
+    if not Path(bag).exists():
+        raise DemoError(f"rosbag record did not close {bag}: see {bag.parent / 'logs'}")
+
+
+def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=None):
+    """Run the demo into `out`; returns the summary dict (raises DemoError on failure)."""
+    root = Path(root or package_root())
+    video = Path(video)
+    if not video.is_file():
+        raise DemoError(f"the sample video {video} is missing: run `make setup` (it runs "
+                        "scripts/fetch_sample.py) or pass --video <file>")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "logs").mkdir(exist_ok=True)
+    port = free_port()
+    env = ros_env(out, port, root)
+    data = out / "bags"
+    result_path = out / "script_result.json"
+    run_bag = out / "run.bag"
+    started = time.monotonic()
+    say(f"private roscore on port {port}; logs in {out / 'logs'}")
+    core = start(["roscore", "-p", str(port)], env, out / "logs" / "roscore.out")
+    procs = []
+    try:
+        wait_master(env, core)
+        recorder = record_run(env, run_bag, out / "logs" / "run_bag.out")
+        procs.append(recorder)
+        args = [f"video:={video.resolve()}", f"data_dir:={data}", f"result:={result_path}",
+                f"gui:={'true' if gui else 'false'}"]
+        if quick:
+            args.append(f"video_max_frames:={QUICK['video_max_frames']}")
+            record_s = record_s or QUICK["record_s"]
+        if record_s:
+            args.append(f"record_s:={record_s}")
+        launch_log = out / "logs" / "launch.out"
+        say("roslaunch peppertrace demo.launch " + " ".join(args))
+        launch = start(["roslaunch", "peppertrace", "demo.launch", *args], env, launch_log)
+        procs.append(launch)
+        done = threading.Event()
+        printer = threading.Thread(target=follow, args=(launch_log, done), daemon=True)
+        printer.start()
+        try:
+            if gui:
+                say("the GUI is open: connect, demonstrate, record and replay; close the "
+                    "window to end and get the report")
+                launch.wait()
+            else:
+                launch.wait(timeout_s)
+        except subprocess.TimeoutExpired:
+            raise DemoError(f"the scripted sequence did not finish within {timeout_s} s: see "
+                            f"{launch_log}") from None
+        finally:
+            stop(launch)
+            done.set()
+            printer.join(1)
+        stop_rosbag(recorder, run_bag)
+    finally:
+        for p in procs:
+            stop(p)
+        stop(core)
+    ran_s = time.monotonic() - started
+    result = _script_result(result_path, gui, launch_log)
+    paths = result.get("recording_paths") or _newest_recording(data)
+    if not paths:
+        raise DemoError(f"no recording was made: see {launch_log}")
+    from peppertrace.demo_report import write_report
+    summary = write_report(out, run_bag, paths, extra={
+        "video": str(video), "run_s": round(ran_s, 1), "mode": "gui" if gui else "scripted",
+        "recording": result.get("recording"),
+        "recording_bags": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out)
+                           else str(p) for p in paths],
+        "script_ok": result.get("ok")})
+    return summary
+
+
+def _script_result(path, gui, log):
+    if gui:
+        return json.loads(path.read_text()) if path.exists() else {}
+    if not path.exists():
+        raise DemoError(f"the demo_script node wrote no result: see {log}")
+    result = json.loads(path.read_text())
+    if not result.get("ok"):
+        raise DemoError(f"the scripted sequence failed: {result.get('message')} (see {log})")
+    return result
+
+
+def _newest_recording(data):
+    from peppertrace.core import demo_library as lib
+    best = None
+    for demo in sorted(p for p in Path(data).glob("*") if p.is_dir()):
+        for rec in lib.recordings_in(demo):
+            if not rec.active and (best is None or rec.index > best.index):
+                best = rec
+    return [str(p) for p in best.paths] if best else []
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m peppertrace.demo", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", help="report folder (default report/demo-<timestamp>)")
+    parser.add_argument("--video", help=f"video of a person (default {DEFAULT_VIDEO})")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--gui", action="store_true", help="open the GUI instead of the script")
+    mode.add_argument("--headless", action="store_true", help="the scripted sequence (default)")
+    parser.add_argument("--quick", action="store_true",
+                        help="one second of video, two seconds recorded (tests)")
+    parser.add_argument("--record-s", type=float, help="seconds to record (default: the script's)")
+    args = parser.parse_args(argv)
+    root = package_root()
+    out = Path(args.out or root / "report" / f"demo-{datetime.now():%Y%m%d-%H%M%S}").resolve()
+    video = Path(args.video) if args.video else root / DEFAULT_VIDEO
+    try:
+        summary = run(out, video, gui=args.gui, quick=args.quick, record_s=args.record_s,
+                      root=root)
+    except DemoError as exc:
+        say(f"FAILED: {exc}")
+        return 1
+    keys = ("frames", "tracked_frames", "fps", "latency_ms_p50", "latency_ms_p95",
+            "commands_published", "commands_clamped", "commands_refused",
+            "replay_tracking_error_deg")
+    for k in keys:
+        v = summary.get(k)
+        say(f"  {k:28s} {v:.1f}" if isinstance(v, float) else f"  {k:28s} {v}")
+    say(f"Done in {summary['run_s']:.0f} s: {summary['mode']} run on {Path(summary['video']).name} "
+        f"-> simulated Pepper (connect, demonstrate, record {summary['recording']}, replay, "
+        f"disconnect).")
+    say(f"Report in {out}: bags/ (the recording), run.bag, angles.png, contact_sheet.png, "
+        f"logs/")
+    print(out / "summary.json", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,327 @@
+"""The `make demo` report: numbers and pictures from the bags of one run.
+
+Inputs: `run.bag` (what the demo driver's own `rosbag record` heard for the whole run: arm
+commands, /joint_states, /peppertrace/state, /skeletal_model/status, /pepper_sim/report) and
+the bags of the recording the scripted sequence made. Everything is measured from them:
+
+- latency: rosbag's receive time of each /peppertrace/joint_angles message minus its header
+  stamp, which the skeletal model copies from the camera image (the video driver stamps an
+  image when it publishes it): image publish -> transport -> inference -> command publish,
+  plus one local hop to the recorder (well under a millisecond on one machine);
+- replay tracking error: /joint_states during the replay against the ideal following of the
+  replayed commands (peppertrace.core.tracking), RMS over every arm joint and sample, degrees;
+  the replayed commands are checked to be the recorded ones.
+"""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS,
+                                     RIGHT_ARM_JOINTS)
+from peppertrace.core.tracking import error_stats_deg, ideal_reference
+
+ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
+TOPICS = {
+    "left": "/pepper_dcm/LeftArm_controller/command",
+    "right": "/pepper_dcm/RightArm_controller/command",
+    "angles": "/peppertrace/joint_angles",
+    "joint_states": "/joint_states",
+    "feed": "/mediapipe/image_feed",
+    "state": "/peppertrace/state",
+    "status": "/skeletal_model/status",
+    "sim_report": "/pepper_sim/report",
+}
+RUN_BAG_TOPICS = [TOPICS[k] for k in ("left", "right", "angles", "joint_states", "state",
+                                      "status", "sim_report")] + ["/gui/system_logs",
+                                                                  "/gui/commands"]
+SUMMARY_KEYS = ("frames", "tracked_frames", "fps", "latency_ms_p50", "latency_ms_p95",
+                "commands_published", "commands_clamped", "commands_refused",
+                "replay_tracking_error_deg")
+
+
+class ReportError(RuntimeError):
+    pass
+
+
+# --- reading ---------------------------------------------------------------------------
+def _trajectory(msg, joints):
+    """(time_from_start of the last point, positions in `joints` order) or None."""
+    index = {n: i for i, n in enumerate(msg.joint_names)}
+    if not msg.points or not all(j in index for j in joints):
+        return None
+    p = msg.points[-1]
+    return p.time_from_start.to_sec(), [p.positions[index[j]] for j in joints]
+
+
+def read_run(path):
+    """Series from the run bag: commands per arm, joint states, state changes, status."""
+    import rosbag
+    out = {"commands": {"left": [], "right": []}, "joint_states": [], "states": [],
+           "status": [], "sim_report": [], "angles": []}
+    arm_of = {TOPICS["left"]: "left", TOPICS["right"]: "right"}
+    with rosbag.Bag(str(path)) as bag:
+        for topic, msg, t in bag.read_messages():
+            t = t.to_sec()
+            if topic in arm_of:
+                arm = arm_of[topic]
+                got = _trajectory(msg, ARMS[arm])
+                if got is not None:
+                    out["commands"][arm].append((t, got[0], got[1]))
+            elif topic == TOPICS["joint_states"]:
+                index = {n: i for i, n in enumerate(msg.name)}
+                if all(j in index for j in ARM_JOINTS):
+                    out["joint_states"].append(
+                        (msg.header.stamp.to_sec() or t,
+                         [msg.position[index[j]] for j in ARM_JOINTS]))
+            elif topic == TOPICS["state"]:
+                out["states"].append((t, json.loads(msg.data)["states"]))
+            elif topic == TOPICS["status"]:
+                out["status"].append((t, json.loads(msg.data)))
+            elif topic == TOPICS["sim_report"]:
+                out["sim_report"].append((t, json.loads(msg.data)))
+            elif topic == TOPICS["angles"]:
+                out["angles"].append((t, msg.header.stamp.to_sec(), list(msg.position)))
+    return out
+
+
+def read_recording(paths):
+    """Commanded angles (receive time, image stamp, 10 angles), commands per arm, feed frames."""
+    import rosbag
+    angles, feed, commands = [], [], {"left": [], "right": []}
+    arm_of = {TOPICS["left"]: "left", TOPICS["right"]: "right"}
+    for p in paths:
+        with rosbag.Bag(str(p)) as bag:
+            for topic, msg, t in bag.read_messages():
+                if topic == TOPICS["angles"]:
+                    names = list(msg.name)
+                    if names == list(ARM_JOINTS):
+                        angles.append((t.to_sec(), msg.header.stamp.to_sec(),
+                                       list(msg.position)))
+                elif topic in arm_of:
+                    got = _trajectory(msg, ARMS[arm_of[topic]])
+                    if got is not None:
+                        commands[arm_of[topic]].append((t.to_sec(), got[0], got[1]))
+                elif topic == TOPICS["feed"]:
+                    feed.append((t.to_sec(), msg.header.stamp.to_sec(), msg))
+    angles.sort(key=lambda a: a[0])
+    feed.sort(key=lambda f: f[0])
+    return {"angles": angles, "commands": commands, "feed": feed}
+
+
+# --- analysis ----------------------------------------------------------------------------
+def state_window(states, name):
+    """(start, end) bag times of the first stretch in which `name` was active (end may be None)."""
+    start = None
+    for t, active in states:
+        if name in active and start is None:
+            start = t
+        elif name not in active and start is not None:
+            return start, t
+    return (start, None) if start is not None else None
+
+
+def latency_ms(angles):
+    lat = np.array([(t - s) * 1000.0 for t, s, _ in angles if s > 0])
+    if not lat.size:
+        return None, None
+    return float(np.percentile(lat, 50)), float(np.percentile(lat, 95))
+
+
+def replay_tracking(run, recording):
+    """Tracking error of /joint_states against the replayed commands, and the replay check."""
+    window = state_window(run["states"], "Player_Replaying")
+    if window is None:
+        return {"error": "no replay in this run"}
+    start, end = window
+    end = end if end is not None else math.inf
+    js = [(t, q) for t, q in run["joint_states"] if start <= t <= end]
+    result = {"replay_start": start, "replay_s": (end - start) if end < math.inf else None}
+    errors_m, errors_r, diffs = [], [], []
+    for arm, joints in ARMS.items():
+        sent = [c for c in run["commands"][arm] if start <= c[0] <= end]
+        recorded = recording["commands"][arm]
+        if not sent or not recorded:
+            continue
+        # The player first moves the arms to the recording's first pose (lead-in), then sends
+        # the recorded commands: the last len(recorded) commands sent are the recording.
+        replayed = sent[-len(recorded):] if len(sent) >= len(recorded) else sent
+        n = min(len(replayed), len(recorded))
+        d = np.abs(np.array([c[2] for c in replayed[-n:]]) - np.array([c[2] for c in recorded[-n:]]))
+        diffs.append(float(np.degrees(d.max())))
+        first = replayed[0]
+        # Replay time minus recording time, for plotting the replay on the recording's axis.
+        result.setdefault("offset_s", first[0] - recorded[-n:][0][0])
+        t_ref = [c[0] for c in sent]
+        sel = [(t, q) for t, q in js if first[0] + first[1] <= t <= replayed[-1][0] + 0.5]
+        if not sel:
+            continue
+        cols = [ARM_JOINTS.index(j) for j in joints]
+        ref = ideal_reference(t_ref, [c[1] for c in sent], [c[2] for c in sent],
+                              [t for t, _ in sel])
+        errors_m.append(np.array([q for _, q in sel])[:, cols])
+        errors_r.append(ref)
+        result[f"replayed_commands_{arm}"] = len(replayed)
+        result[f"recorded_commands_{arm}"] = len(recorded)
+    if not errors_m:
+        return {**result, "error": "no replayed commands or joint states during the replay"}
+    stats = error_stats_deg(np.concatenate([m.ravel() for m in errors_m]),
+                            np.concatenate([r.ravel() for r in errors_r]))
+    result.update({"rms_deg": stats["rms"], "p95_deg": stats["p95"], "max_deg": stats["max"],
+                   "samples": stats["samples"],
+                   "replay_vs_recorded_max_diff_deg": max(diffs) if diffs else None})
+    return result
+
+
+def summarise(run, recording, extra=None):
+    status = run["status"][-1][1] if run["status"] else {}
+    fps_values = [s.get("processing_fps") for _, s in run["status"] if s.get("processing_fps")]
+    sim = run["sim_report"][-1][1] if run["sim_report"] else {}
+    p50, p95 = latency_ms(recording["angles"])
+    track = replay_tracking(run, recording)
+    summary = {
+        "frames": status.get("processed"),
+        "tracked_frames": (status["processed"] - status.get("untracked", 0)) if status else None,
+        "fps": float(np.median(fps_values)) if fps_values else None,
+        "latency_ms_p50": p50,
+        "latency_ms_p95": p95,
+        "commands_published": status.get("published"),
+        "commands_clamped": sim.get("clamped"),
+        "commands_refused": sim.get("refused"),
+        "replay_tracking_error_deg": track.get("rms_deg"),
+        # How each figure was measured, and the figures beside them.
+        "frames_received": status.get("received"),
+        "frames_dropped_while_busy": status.get("dropped"),
+        "skeletal_safety_clamped": status.get("clamped"),
+        "skeletal_speed_limited": status.get("speed_limited"),
+        "node_latency_ms_p50": _ms(status.get("latency_p50_s")),
+        "node_latency_ms_p95": _ms(status.get("latency_p95_s")),
+        "sim_speed_limited": sim.get("speed_limited"),
+        "recorded_commands": len(recording["angles"]),
+        "recorded_feed_frames": len(recording["feed"]),
+        "replay": track,
+        "method": {
+            "frames": "skeletal model status: frames run through MediaPipe while demonstrating",
+            "fps": "median of the skeletal model's processing_fps (last 30 inferences) while "
+                   "demonstrating",
+            "latency_ms": "rosbag receive time of /peppertrace/joint_angles minus its header "
+                          "stamp (= the camera image's stamp) over the recording",
+            "commands_clamped/refused": "the simulated Pepper's /pepper_sim/report at the end "
+                                        "(live demonstration and replay)",
+            "replay_tracking_error_deg": "RMS over the ten joints and every /joint_states "
+                                         "sample of the replay, against an ideal follower of "
+                                         "the replayed commands (core/tracking.py)",
+        },
+    }
+    summary.update(extra or {})
+    return summary
+
+
+def _ms(s):
+    return None if s is None else s * 1000.0
+
+
+# --- pictures ----------------------------------------------------------------------------
+def plot_angles(path, recording, run=None):
+    """The ten commanded joints over the recording against Pepper's limits (shaded)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    angles = recording["angles"]
+    if not angles:
+        raise ReportError("the recording holds no /peppertrace/joint_angles: nothing to plot")
+    # One time axis: the recorder's receive times, from the first recorded command.
+    t0 = angles[0][0]
+    t = np.array([a[0] - t0 for a in angles])
+    q = np.array([a[2] for a in angles])
+    measured = None
+    if run is not None:
+        track = replay_tracking(run, recording)
+        if track.get("offset_s") is not None:
+            start = track["replay_start"]
+            end = start + (track["replay_s"] or math.inf)
+            js = [(tt, qq) for tt, qq in run["joint_states"] if start <= tt <= end]
+            if js:
+                measured = (np.array([tt - track["offset_s"] - t0 for tt, _ in js]),
+                            np.array([qq for _, qq in js]))
+    fig, axes = plt.subplots(5, 2, figsize=(11, 10), sharex=True)
+    for i, name in enumerate(ARM_JOINTS):
+        ax = axes[i % 5, i // 5]
+        lo, hi = JOINT_LIMITS[name]
+        ax.axhspan(lo, hi, color="tab:green", alpha=0.12, lw=0)
+        ax.axhline(lo, color="tab:green", lw=0.6)
+        ax.axhline(hi, color="tab:green", lw=0.6)
+        ax.plot(t, q[:, i], color="tab:blue", lw=1.2, label="commanded (recorded)")
+        if measured is not None:
+            ax.plot(measured[0], measured[1][:, i], color="tab:orange", lw=0.9, ls="--",
+                    label="simulated Pepper during the replay")
+        ax.set_ylabel(f"{name}\n(rad)", fontsize=8)
+        ax.set_ylim(lo - 0.3, hi + 0.3)
+        ax.tick_params(labelsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s) from the first recorded command")
+    axes[0, 0].legend(fontsize=7, loc="lower left")
+    fig.suptitle("PepperTrace demo: the ten commanded arm joints (green: Pepper's limits)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def contact_sheet(path, recording, moments=8, height=320):
+    """`moments` camera frames with the skeleton overlay beside Pepper's commanded pose."""
+    import cv2
+    from cv_bridge import CvBridge
+    from peppertrace.core.stick_figure import render_angles
+
+    feed, angles = recording["feed"], recording["angles"]
+    if not feed or not angles:
+        raise ReportError("the recording holds no skeleton feed or no commanded angles: record "
+                          "skeleton_feed and estimated_angles")
+    bridge = CvBridge()
+    stamps = np.array([a[1] for a in angles])
+    picks = np.unique(np.linspace(0, len(feed) - 1, min(moments, len(feed))).round().astype(int))
+    t0 = angles[0][1]
+    tiles = []
+    for k in picks:
+        _, stamp, msg = feed[k]
+        img = bridge.imgmsg_to_cv2(msg, "bgr8")
+        img = cv2.resize(img, (max(1, round(img.shape[1] * height / img.shape[0])), height),
+                         interpolation=cv2.INTER_AREA)
+        # The command made from this very frame shares its stamp; else the nearest one.
+        j = int(np.argmin(np.abs(stamps - stamp))) if stamp > 0 else 0
+        fig = render_angles(dict(zip(ARM_JOINTS, angles[j][2])), 2 * height, height)
+        tile = np.hstack([img, fig])
+        cv2.putText(tile, f"t = {angles[j][1] - t0:4.1f} s", (6, height - 10),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+        tiles.append(tile)
+    width = max(t.shape[1] for t in tiles)
+    tiles = [np.pad(t, ((0, 0), (0, width - t.shape[1]), (0, 0))) for t in tiles]
+    if len(tiles) % 2:
+        tiles.append(np.zeros_like(tiles[0]))
+    rows = [np.hstack([tiles[i], np.full((height, 8, 3), 255, np.uint8), tiles[i + 1]])
+            for i in range(0, len(tiles), 2)]
+    sep = np.full((8, rows[0].shape[1], 3), 255, np.uint8)
+    sheet = np.vstack([x for r in rows for x in (r, sep)][:-1])
+    cv2.imwrite(str(path), sheet)
+    return len(picks)
+
+
+def write_report(out, run_bag, recording_paths, extra=None):
+    """Write angles.png, contact_sheet.png and summary.json into `out`; return the summary."""
+    out = Path(out)
+    run = read_run(run_bag)
+    recording = read_recording(recording_paths)
+    summary = summarise(run, recording, extra)
+    plot_angles(out / "angles.png", recording, run)
+    summary["contact_sheet_moments"] = contact_sheet(out / "contact_sheet.png", recording)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_json) + "\n")
+    return summary
+
+
+def _json(value):
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not JSON")
