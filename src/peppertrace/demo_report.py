@@ -138,38 +138,43 @@ def replay_tracking(run, recording):
     end = end if end is not None else math.inf
     js = [(t, q) for t, q in run["joint_states"] if start <= t <= end]
     result = {"replay_start": start, "replay_s": (end - start) if end < math.inf else None}
-    errors_m, errors_r, diffs = [], [], []
+    measured, vs_sent, vs_recorded, diffs = [], [], [], []
     for arm, joints in ARMS.items():
         sent = [c for c in run["commands"][arm] if start <= c[0] <= end]
         recorded = recording["commands"][arm]
         if not sent or not recorded:
             continue
         # The player first moves the arms to the recording's first pose (lead-in), then sends
-        # the recorded commands: the last len(recorded) commands sent are the recording.
-        replayed = sent[-len(recorded):] if len(sent) >= len(recorded) else sent
-        n = min(len(replayed), len(recorded))
-        d = np.abs(np.array([c[2] for c in replayed[-n:]]) - np.array([c[2] for c in recorded[-n:]]))
+        # the recorded commands at their recorded timing: the last ones sent are the recording.
+        n = min(len(sent), len(recorded))
+        lead_in, replayed, recorded = sent[:-n], sent[-n:], recorded[-n:]
+        d = np.abs(np.array([c[2] for c in replayed]) - np.array([c[2] for c in recorded]))
         diffs.append(float(np.degrees(d.max())))
         first = replayed[0]
         # Replay time minus recording time, for plotting the replay on the recording's axis.
-        result.setdefault("offset_s", first[0] - recorded[-n:][0][0])
-        t_ref = [c[0] for c in sent]
+        result.setdefault("offset_s", first[0] - recorded[0][0])
         sel = [(t, q) for t, q in js if first[0] + first[1] <= t <= replayed[-1][0] + 0.5]
         if not sel:
             continue
         cols = [ARM_JOINTS.index(j) for j in joints]
-        ref = ideal_reference(t_ref, [c[1] for c in sent], [c[2] for c in sent],
-                              [t for t, _ in sel])
-        errors_m.append(np.array([q for _, q in sel])[:, cols])
-        errors_r.append(ref)
-        result[f"replayed_commands_{arm}"] = len(replayed)
-        result[f"recorded_commands_{arm}"] = len(recorded)
-    if not errors_m:
+        times = [t for t, _ in sel]
+        t_cmd = [c[0] for c in sent]
+        vs_sent.append(ideal_reference(t_cmd, [c[1] for c in sent], [c[2] for c in sent], times))
+        # The recording itself, at the times the replay sent it.
+        wanted = lead_in + [(r[0], o[1], o[2]) for r, o in zip(replayed, recorded)]
+        vs_recorded.append(ideal_reference(t_cmd, [c[1] for c in wanted],
+                                           [c[2] for c in wanted], times))
+        measured.append(np.array([q for _, q in sel])[:, cols])
+        result[f"replayed_commands_{arm}"] = n
+    if not measured:
         return {**result, "error": "no replayed commands or joint states during the replay"}
-    stats = error_stats_deg(np.concatenate([m.ravel() for m in errors_m]),
-                            np.concatenate([r.ravel() for r in errors_r]))
-    result.update({"rms_deg": stats["rms"], "p95_deg": stats["p95"], "max_deg": stats["max"],
-                   "samples": stats["samples"],
+    m = np.concatenate([x.ravel() for x in measured])
+    rec = error_stats_deg(m, np.concatenate([x.ravel() for x in vs_recorded]))
+    snt = error_stats_deg(m, np.concatenate([x.ravel() for x in vs_sent]))
+    result.update({"rms_deg": rec["rms"], "p95_deg": rec["p95"], "max_deg": rec["max"],
+                   "samples": rec["samples"],
+                   "vs_replayed_commands_rms_deg": snt["rms"],
+                   "vs_replayed_commands_p95_deg": snt["p95"],
                    "replay_vs_recorded_max_diff_deg": max(diffs) if diffs else None})
     return result
 
@@ -211,7 +216,10 @@ def summarise(run, recording, extra=None):
                                         "(live demonstration and replay)",
             "replay_tracking_error_deg": "RMS over the ten joints and every /joint_states "
                                          "sample of the replay, against an ideal follower of "
-                                         "the replayed commands (core/tracking.py)",
+                                         "the recorded commands at the times the replay sent "
+                                         "them (core/tracking.py); replay.vs_replayed_commands_* "
+                                         "against what the player really sent (it speed-limits "
+                                         "on receive-time jitter)",
         },
     }
     summary.update(extra or {})
@@ -253,7 +261,8 @@ def plot_angles(path, recording, run=None):
         ax.axhspan(lo, hi, color="tab:green", alpha=0.12, lw=0)
         ax.axhline(lo, color="tab:green", lw=0.6)
         ax.axhline(hi, color="tab:green", lw=0.6)
-        ax.plot(t, q[:, i], color="tab:blue", lw=1.2, label="commanded (recorded)")
+        ax.plot(t, q[:, i], color="tab:blue", lw=1.2, drawstyle="steps-post",
+                label="commanded (recorded)")
         if measured is not None:
             ax.plot(measured[0], measured[1][:, i], color="tab:orange", lw=0.9, ls="--",
                     label="simulated Pepper during the replay")

@@ -128,7 +128,10 @@ def parse_script(data, source="the demo script", overrides=None):
             if not isinstance(value, str):
                 raise ScriptError(f"{where}: find_recording takes a demo name")
             if not PLACEHOLDER.search(value):
-                commands.valid_name(value, "demo name")
+                try:
+                    commands.valid_name(value, "demo name")
+                except commands.CommandError as exc:
+                    raise ScriptError(f"{where}: {exc}") from None
         elif action == "wait_replay_end":
             value = None
         elif action == "wait_silent":
