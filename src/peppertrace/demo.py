@@ -189,7 +189,8 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
     result = _script_result(result_path, gui, launch_log)
     paths = result.get("recording_paths") or _newest_recording(data)
     if not paths:
-        raise DemoError(f"no recording was made: see {launch_log}")
+        raise DemoError("no recording was made, so there is nothing to report: in the GUI, "
+                        f"RECORD and START_RECORD while demonstrating (logs: {launch_log})")
     from peppertrace.demo_report import write_report
     summary = write_report(out, run_bag, paths, extra={
         "video": str(video), "run_s": round(ran_s, 1), "mode": "gui" if gui else "scripted",
@@ -247,9 +248,11 @@ def main(argv=None):
     for k in keys:
         v = summary.get(k)
         say(f"  {k:28s} {v:.1f}" if isinstance(v, float) else f"  {k:28s} {v}")
-    say(f"Done in {summary['run_s']:.0f} s: {summary['mode']} run on {Path(summary['video']).name} "
-        f"-> simulated Pepper (connect, demonstrate, record {summary['recording']}, replay, "
-        f"disconnect).")
+    what = ("the GUI session" if args.gui else
+            "connected to the simulated Pepper, demonstrated, recorded "
+            f"{summary['recording']}, replayed it, disconnected")
+    say(f"Done in {summary['run_s']:.0f} s on {Path(summary['video']).name} (a real person, "
+        f"through MediaPipe and the real nodes): {what}.")
     say(f"Report in {out}: bags/ (the recording), run.bag, angles.png, contact_sheet.png, "
         f"logs/")
     print(out / "summary.json", flush=True)

@@ -98,3 +98,38 @@ def test_live_launch_without_camera_says_so(roscore, tmp_path):
         assert wait_for(lambda: launch.proc.poll() is not None, 30)
     finally:
         launch.stop()
+
+
+def test_frames_scale_to_a_width_with_depth_and_intrinsics():
+    from peppertrace.core.depth import Intrinsics
+    from peppertrace.ros.video_driver import resize_frame
+    from peppertrace.sources import Frame
+    bgr = np.zeros((1920, 1080, 3), np.uint8)
+    bgr[:960] = 255                       # top half white
+    depth = np.full((1920, 1080), 1500, np.uint16)
+    depth[:, :540] = 0                    # left half missing: no made-up depths at the edge
+    frame = Frame(0.5, bgr, depth, 0.001, Intrinsics(1000.0, 1000.0, 539.5, 959.5))
+    small = resize_frame(frame, 360)
+    assert small.bgr.shape == (640, 360, 3) and small.depth.shape == (640, 360)
+    assert small.bgr[:300].min() == 255 and small.bgr[340:].max() == 0
+    assert set(np.unique(small.depth)) == {0, 1500}
+    assert small.intrinsics.fx == pytest.approx(1000.0 / 3)
+    assert small.intrinsics.cx == pytest.approx(179.5)
+    assert small.t == 0.5 and small.depth_scale == 0.001
+    assert resize_frame(frame, 0) is frame and resize_frame(frame, 1080) is frame
+
+
+def test_a_looped_clip_is_kept_in_memory_up_to_a_limit():
+    from peppertrace.ros.video_driver import FrameCache, play
+    from peppertrace.sources import Frame
+    frames = [Frame(i / 100, np.zeros((4, 4, 3), np.uint8), None, None, None) for i in range(3)]
+    cache = FrameCache(100.0, limit=3 * 48)
+    for f in frames:
+        cache.keep(f)
+    assert cache.usable and list(cache) == frames
+    played = []
+    assert play(cache, played.append) == 3 and played == frames
+    small = FrameCache(100.0, limit=2 * 48)
+    for f in frames:
+        small.keep(f)
+    assert not small.usable and small.full

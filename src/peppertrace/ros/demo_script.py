@@ -60,7 +60,8 @@ class DemoScript:
             self._cv.notify_all()
 
     def _on_log(self, msg):
-        if msg.data.startswith("[ERROR]") and f"[{COMPONENT}]" not in msg.data:
+        # Refusals come as WARN, failures as ERROR: either explains a wait that never ends.
+        if msg.data.startswith(("[ERROR]", "[WARN]")) and f"[{COMPONENT}]" not in msg.data:
             self.last_error = msg.data
 
     def _on_any(self, _msg, topic):
@@ -80,7 +81,7 @@ class DemoScript:
                     raise StepFailed(f"ROS shut down while waiting for {what}")
                 if time.monotonic() > deadline:
                     states = ", ".join(self.state["states"]) if self.state else "no state yet"
-                    hint = f"; last error on the system log: {self.last_error}" if self.last_error else ""
+                    hint = f"; last warning or error on the system log: {self.last_error}" if self.last_error else ""
                     raise StepFailed(f"timed out after {timeout:g} s waiting for {what} "
                                      f"(active states: {states}){hint}")
                 self._cv.wait(0.05)
