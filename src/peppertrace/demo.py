@@ -160,6 +160,12 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
         if record_s:
             args.append(f"record_s:={record_s}")
         launch_log = out / "logs" / "launch.out"
+        check = subprocess.run(["roslaunch", "--files", "peppertrace", "demo.launch", *args],
+                               env=env, capture_output=True, text=True, timeout=60)
+        if check.returncode != 0:
+            lines = [ln for ln in (check.stderr + check.stdout).splitlines() if ln.strip()]
+            raise DemoError("launch/demo.launch does not resolve: "
+                            + (lines[-1] if lines else f"roslaunch exit {check.returncode}"))
         say("roslaunch peppertrace demo.launch " + " ".join(args))
         launch = start(["roslaunch", "peppertrace", "demo.launch", *args], env, launch_log)
         procs.append(launch)
