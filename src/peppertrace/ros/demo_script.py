@@ -15,6 +15,7 @@ import threading
 import time
 from pathlib import Path
 
+import rosgraph
 import rospy
 from std_msgs.msg import String
 
@@ -36,6 +37,7 @@ class DemoScript:
         self.values = dict(script.defaults)
         self.pub = rospy.Publisher(commands_topic, String, queue_size=10)
         self.logs = rospy.Publisher(logs_topic, String, queue_size=20)
+        self.state_topic = rospy.resolve_name(state_topic)
         self.state = None
         self.demos = None
         self.demos_seq = 0
@@ -90,9 +92,25 @@ class DemoScript:
         return bool(self.state) and any(state_active(self.state["states"], n) for n in names)
 
     # --- steps -------------------------------------------------------------------------
+    def recorder_listens(self):
+        """The node that publishes the state also takes our commands, connected to us.
+
+        A connection count alone is not enough: the skeletal model subscribes to the command
+        topic too (FILTER), and the recorder latches its state before it subscribes, so the
+        first command could reach only the skeletal model and be lost.
+        """
+        try:
+            pubs, subs, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+        except Exception:  # noqa: BLE001 -- the master is busy: ask again on the next poll
+            return False
+        owners = set(dict(pubs).get(self.state_topic, ()))
+        listeners = set(dict(subs).get(self.pub.resolved_name, ()))
+        return bool(owners & listeners) and self.pub.get_num_connections() >= len(listeners)
+
     def run(self):
-        self.wait(lambda: self.state is not None and self.pub.get_num_connections() > 0,
-                  "the demonstration recorder (/peppertrace/state)", self.script.steps[0].timeout_s)
+        self.wait(lambda: self.state is not None and self.recorder_listens(),
+                  "the demonstration recorder (/peppertrace/state and /gui/commands)",
+                  self.script.steps[0].timeout_s)
         self.log("INFO", f"running {len(self.script.steps)} steps")
         for step in self.script.steps:
             t0 = time.monotonic()
