@@ -20,20 +20,28 @@ import pytest
 import rosbag
 
 from helpers import REPO, node_env, roslaunch, stop
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
+                                     RIGHT_ARM_JOINTS)
+from peppertrace.core import skeletal_config
+from peppertrace.core.recorder_config import load as load_recorder_config
+from peppertrace.core.replay import sanitise
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
 
 pytestmark = pytest.mark.ros
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
 ARMS = {"left": ("/pepper_dcm/LeftArm_controller/command", LEFT_ARM_JOINTS),
         "right": ("/pepper_dcm/RightArm_controller/command", RIGHT_ARM_JOINTS)}
-# RMS bound (degrees) of /joint_states against the recorded commands during the replay.
-# The simulated arm follows each command within its 20 ms step at up to the joint's maximum
-# speed, and the skeletal model's safety stage keeps commands at half of that: a correct
-# replay measures 0.5-4 deg here, on a busy machine too (the receive times of this test's
-# subscriber jitter by some ms). Peers report 2.3-7 deg mean command-vs-measured error on
-# real robots. A replay that sends the wrong joint or mirrors an arm is off by tens of degrees.
+# RMS bound (degrees) of /joint_states against the commands the replay sent. The simulated
+# arm follows each command within its 20 ms step, at up to the joint's maximum speed; the
+# commands keep to it (the replay's speed rule), so a correct replay measures 0.5-3 deg here,
+# on a busy machine too (this test's receive times jitter by some ms). Peers report 2.3-7 deg
+# mean command-vs-measured error on real robots. A replay that drives the wrong joint,
+# mirrors an arm or runs late is off by tens of degrees.
 MAX_RMS_DEG = 8.0
+SKELETAL_SPEED_FRACTION = skeletal_config.load(
+    REPO / "config" / "skeletal_model.yaml")["speed_fraction"]
+REPLAY_SPEED_FRACTION = load_recorder_config(
+    REPO / "config" / "demonstration_recorder.yaml")["replay"]["speed_fraction"]
 
 
 class Listener:
@@ -106,13 +114,16 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
                                       "demo_1_mediapipe_image_feed.bag",
                                       "demo_1_joint_states.bag"}
     recorded = {arm: [] for arm in ARMS}
+    reach = {arm: [] for arm in ARMS}
     angle_stamps, feed_stamps = set(), set()
     for b in bags:
         with rosbag.Bag(str(b)) as bag:
-            for topic, msg, _ in bag.read_messages():
+            for topic, msg, t in bag.read_messages():
                 for arm, (name, joints) in ARMS.items():
                     if topic == name:
-                        recorded[arm].append(arm_command(msg, joints)[1])
+                        tfs, q = arm_command(msg, joints)
+                        recorded[arm].append((t.to_sec(), q))
+                        reach[arm].append(tfs)
                 if topic == "/peppertrace/joint_angles":
                     angle_stamps.add(msg.header.stamp.to_nsec())
                     for name, v in zip(msg.name, msg.position):
@@ -122,44 +133,62 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
                     feed_stamps.add(msg.header.stamp.to_nsec())
     assert all(len(recorded[a]) >= 5 for a in ARMS), {a: len(v) for a, v in recorded.items()}
     assert feed_stamps and len(feed_stamps & angle_stamps) >= len(feed_stamps) // 2
+    # Each command leaves the arm the time its move needs at the configured half speed, so a
+    # late frame after a processing stall never asks for more than the arm can do.
+    for arm, (_, joints) in ARMS.items():
+        vmax = np.array([MAX_VELOCITY[j] for j in joints]) * SKELETAL_SPEED_FRACTION
+        q = np.array([r[1] for r in recorded[arm]])
+        need = (np.abs(np.diff(q, axis=0)) / vmax).max(axis=1)
+        assert np.all(np.array(reach[arm][1:]) >= need - 1e-6)
 
-    # The replay: /joint_states follows the recorded commands.
+    # The replay: it sends the recorded commands, and /joint_states follows them.
     start, end = replay_window(listener.got["state"])
     assert start is not None and end is not None, "no complete replay seen on /peppertrace/state"
     errors = {}
-    measured, reference = [], []
+    measured, vs_sent, vs_recorded = [], [], []
     for arm, (_, joints) in ARMS.items():
         sent = [(t, *arm_command(m, joints)) for t, m in listener.got[arm] if start <= t <= end]
-        n = len(recorded[arm])
+        rec = recorded[arm]
+        n = len(rec)
         assert len(sent) >= n, f"the replay sent {len(sent)} {arm} commands, recorded {n}"
-        # After the lead-in, the replay sends the recording itself at its recorded pace.
+        # After the lead-in, the replay sends the recording at its recorded pace; its safety
+        # rule may only slow a step that asks for more than the joints' maximum speed (a
+        # processing stall in the skeletal model makes such steps: see the demo report).
         replayed = sent[-n:]
-        wanted = sent[:-n] + [(t, tfs, q) for (t, tfs, _), q in zip(replayed, recorded[arm])]
+        expected, prev = [], None
+        for i, (t, q) in enumerate(rec):
+            dt = None if i == 0 else max(t - rec[i - 1][0], 1e-3)
+            prev = sanitise(joints, q, prev, dt, REPLAY_SPEED_FRACTION)
+            expected.append(prev)
+        got = np.array([c[2] for c in replayed])
+        assert np.allclose(got, np.array(expected), atol=1e-9), \
+            np.degrees(np.abs(got - np.array(expected))).max()
         first_due = replayed[0][0] + replayed[0][1]
-        cols = [ARM_JOINTS.index(j) for j in joints]
         states = []
         for t, m in listener.got["joint_states"]:
             if first_due <= t <= end:
                 index = {nm: i for i, nm in enumerate(m.name)}
                 states.append((m.header.stamp.to_sec(), [m.position[index[j]] for j in joints]))
         assert len(states) > 20
-        ref = ideal_reference([w[0] for w in wanted], [w[1] for w in wanted],
-                              [w[2] for w in wanted], [s[0] for s in states])
+        times = [s[0] for s in states]
         measured.append(np.array([s[1] for s in states]))
-        reference.append(ref)
-        errors[arm] = error_stats_deg(measured[-1], ref)
-        # The same joints a second late would be far off: the comparison can fail.
-        late = ideal_reference([w[0] + 1.0 for w in wanted], [w[1] for w in wanted],
-                               [w[2] for w in wanted], [s[0] for s in states])
-        errors[arm + "_1s_late"] = error_stats_deg(measured[-1], late)
-    total = error_stats_deg(np.concatenate([m.ravel() for m in measured]),
-                            np.concatenate([r.ravel() for r in reference]))
-    print(f"replay tracking error vs the recorded commands: RMS {total['rms']:.2f} deg, "
-          f"p95 {total['p95']:.2f} deg, max {total['max']:.1f} deg over {total['samples']} "
-          f"joint samples; per arm {json.dumps(errors)}")
+        vs_sent.append(ideal_reference([c[0] for c in sent], [c[1] for c in sent],
+                                       [c[2] for c in sent], times))
+        wanted = sent[:-n] + [(c[0], c[1], q) for c, (_, q) in zip(replayed, rec)]
+        vs_recorded.append(ideal_reference([w[0] for w in wanted], [w[1] for w in wanted],
+                                           [w[2] for w in wanted], times))
+        errors[arm] = error_stats_deg(measured[-1], vs_sent[-1])
+        # The same commands a second late are far off: the comparison can fail.
+        errors[arm + "_1s_late"] = error_stats_deg(measured[-1], ideal_reference(
+            [c[0] + 1.0 for c in sent], [c[1] for c in sent], [c[2] for c in sent], times))
+    flat = np.concatenate([m.ravel() for m in measured])
+    total = error_stats_deg(flat, np.concatenate([r.ravel() for r in vs_sent]))
+    raw = error_stats_deg(flat, np.concatenate([r.ravel() for r in vs_recorded]))
+    print(f"replay tracking error: RMS {total['rms']:.2f} deg (p95 {total['p95']:.2f}, max "
+          f"{total['max']:.1f}) against the replayed commands, RMS {raw['rms']:.2f} deg against "
+          f"the recorded ones before the speed rule; {total['samples']} joint samples; "
+          f"{json.dumps(errors)}")
     assert total["rms"] < MAX_RMS_DEG, errors
-    # The recording moves enough for the comparison to mean something: the same commands a
-    # second late are clearly further off.
     late = math.sqrt(np.mean([errors[a + "_1s_late"]["rms"] ** 2 for a in ARMS]))
     assert late > 2 * total["rms"], errors
 

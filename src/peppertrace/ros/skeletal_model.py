@@ -30,6 +30,7 @@ from ..core import skeletal_config
 from ..core.config import ConfigError, check_config
 from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from ..core.safety import step_duration
 
 COMPONENT = "Skeletal Model"
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
@@ -84,7 +85,8 @@ class SkeletalModelNode:
         self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
                       "untracked": 0, "bad_frames": 0}
         self._latency = deque(maxlen=300)
-        self._done_at = deque(maxlen=30)    # monotonic end times of the latest inferences
+        self._done_at = deque(maxlen=30)
+        self._last_command = None           # the latest command published    # monotonic end times of the latest inferences
         self._started = time.monotonic()
 
         c = cfg
@@ -329,7 +331,11 @@ class SkeletalModelNode:
         if not np.all(np.isfinite(command)):
             return
         rate = self.frame_rate() or 15.0
-        tfs = rospy.Duration.from_sec(self.cfg["command_time_s"] or 1.0 / rate)
+        # Never less than the move needs at the configured speed (see safety.step_duration).
+        tfs = rospy.Duration.from_sec(step_duration(
+            self._last_command, command, self.cfg["speed_fraction"],
+            self.cfg["command_time_s"] or 1.0 / rate))
+        self._last_command = np.array(command, dtype=float)
         for pub, names, values in ((self.pub_left, LEFT_ARM_JOINTS, command[:5]),
                                    (self.pub_right, RIGHT_ARM_JOINTS, command[5:])):
             msg = JointTrajectory()
