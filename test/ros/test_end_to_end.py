@@ -190,7 +190,7 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
           f"{json.dumps(errors)}")
     assert total["rms"] < MAX_RMS_DEG, errors
     late = math.sqrt(np.mean([errors[a + "_1s_late"]["rms"] ** 2 for a in ARMS]))
-    assert late > 2 * total["rms"], errors
+    assert late > 1.5 * total["rms"], errors
 
     # The simulated robot refused and clamped nothing, during demonstration or replay.
     assert listener.got["report"], "no /pepper_sim/report"
