@@ -30,6 +30,7 @@ from ..core import commands, skeletal_config
 from ..core.config import ConfigError, check_config
 from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from ..core.safety import step_duration
 
 COMPONENT = "Skeletal Model"
 # Colour encodings taken: channels, and how to reach an order MediaPipe or OpenCV reads
@@ -126,6 +127,8 @@ class SkeletalModelNode:
                       "inference_s": 0.0}
         self._latency = deque(maxlen=300)
         self._timing = deque(maxlen=300)
+        self._done_at = deque(maxlen=30)     # monotonic end times of the latest inferences
+        self._last_command = None           # the latest command published
         self._started = time.monotonic()
 
         c = cfg
@@ -256,6 +259,13 @@ class SkeletalModelNode:
         return SetBoolResponse(success=True, message="enabled" if req.data else "disabled")
 
     # --- worker ------------------------------------------------------------------------------
+    def processing_rate(self):
+        """Frames through the pipeline per second, over the latest ones (None while idle)."""
+        done = list(self._done_at)
+        if len(done) < 3 or not self._enabled or time.monotonic() - done[-1] > 1.0:
+            return None
+        return float((len(done) - 1) / (done[-1] - done[0])) if done[-1] > done[0] else None
+
     def frame_rate(self):
         if len(self._stamps) < 3:
             return None
@@ -371,6 +381,7 @@ class SkeletalModelNode:
         res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
         t_processed = time.monotonic()
         self.stats["processed"] += 1
+        self._done_at.append(time.monotonic())
         with self._feed_lock:
             self._feed = (img, order, res.pose, res.tracked, color.header)
             self._feed_seq += 1
@@ -408,7 +419,11 @@ class SkeletalModelNode:
         if not np.all(np.isfinite(command)):
             return
         rate = self.frame_rate() or 15.0
-        tfs = rospy.Duration.from_sec(self.cfg["command_time_s"] or 1.0 / rate)
+        # Never less than the move needs at the configured speed (see safety.step_duration).
+        tfs = rospy.Duration.from_sec(step_duration(
+            self._last_command, command, self.cfg["speed_fraction"],
+            self.cfg["command_time_s"] or 1.0 / rate))
+        self._last_command = np.array(command, dtype=float)
         for pub, names, values in ((self.pub_left, LEFT_ARM_JOINTS, command[:5]),
                                    (self.pub_right, RIGHT_ARM_JOINTS, command[5:])):
             msg = JointTrajectory()
@@ -444,6 +459,7 @@ class SkeletalModelNode:
                 "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
                 "refused": counts["refused"], "person": self._person,
                 "camera_ok": self._camera_ok, "frame_rate": self.frame_rate(),
+                "processing_fps": self.processing_rate(),
                 "latency_p50_s": float(np.percentile(lat, 50)) if lat is not None else None,
                 "latency_p95_s": float(np.percentile(lat, 95)) if lat is not None else None,
                 "timing_ms": self.timing(), "inference_threads": est.threads,
@@ -469,6 +485,8 @@ class SkeletalModelNode:
         else:
             bgr = draw_skeleton(cv2.cvtColor(img, cv2.COLOR_RGB2BGR), pose,
                                 self.cfg["min_visibility"], tracked, copy=False)
+        # The camera's header: a feed image and the command made from it share the stamp, so
+        # a recording can show each command beside the frame it came from.
         msg = Image(header=header, height=bgr.shape[0], width=bgr.shape[1], encoding="bgr8",
                     is_bigendian=0, step=bgr.shape[1] * 3, data=bgr.tobytes())
         self.pub_feed.publish(msg)
