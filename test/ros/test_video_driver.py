@@ -59,7 +59,7 @@ def test_plain_video_uses_world_landmarks(roscore, rospy_node, tmp_path):
 
 
 def test_realsense_recording_uses_depth(roscore, rospy_node, tmp_path):
-    from peppertrace.synthetic import write_realsense_recording
+    from peppertrace.realsense_recording import write_realsense_recording
     cap = cv2.VideoCapture(str(VIDEO))
     frames = [cv2.resize(cap.read()[1], (540, 960)) for _ in range(20)]
     cap.release()

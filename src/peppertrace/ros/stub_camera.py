@@ -15,22 +15,17 @@ import rospy
 from cv_bridge import CvBridge
 from sensor_msgs.msg import CameraInfo, Image
 
+from peppertrace.core.depth import Intrinsics
+from peppertrace.ros.video_driver import camera_info_msg
+
 DEFAULT_IMAGE = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg"
 
 
 def camera_info(width, height, stamp, frame_id):
     # A plausible RealSense-like focal length for any resolution: 0.7 x width.
     f = 0.7 * width
-    info = CameraInfo()
-    info.header.stamp = stamp
-    info.header.frame_id = frame_id
-    info.width, info.height = width, height
-    info.distortion_model = "plumb_bob"
-    info.D = [0.0] * 5
-    info.K = [f, 0, width / 2, 0, f, height / 2, 0, 0, 1]
-    info.R = [1, 0, 0, 0, 1, 0, 0, 0, 1]
-    info.P = [f, 0, width / 2, 0, 0, f, height / 2, 0, 0, 0, 1, 0]
-    return info
+    return camera_info_msg(Intrinsics(f, f, width / 2, height / 2), width, height, stamp,
+                           frame_id)
 
 
 def main():
