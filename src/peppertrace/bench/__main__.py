@@ -6,6 +6,7 @@ that cannot run here (no display, no model) reports why instead of a number.
 """
 import argparse
 import importlib
+import os
 import inspect
 import pkgutil
 import sys
@@ -25,6 +26,13 @@ def _benches(only):
                 yield f"{info.name}.{name}", fn
 
 
+def _target_text(target):
+    """A bare number as a target is a ceiling (times, CPU): written '<= N'."""
+    if isinstance(target, (int, float)) and not isinstance(target, bool):
+        return f"<= {target:g}"
+    return target
+
+
 def _meets(value, target):
     if target is None or not isinstance(value, (int, float)):
         return ""
@@ -41,13 +49,15 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="peppertrace.bench", description=__doc__)
     parser.add_argument("only", nargs="*", help="benchmark modules to run (default: all)")
     args = parser.parse_args(argv)
+    # MediaPipe's C++ INFO and WARNING lines would bury the table.
+    os.environ.setdefault("GLOG_minloglevel", "2")
     rows = []
     for name, fn in _benches(set(args.only)):
         print(f"running {name} ...", file=sys.stderr, flush=True)
         start = time.monotonic()
         try:
-            for row in fn() or []:
-                rows.append(row)
+            for name_, value, unit, target in fn() or []:
+                rows.append((name_, value, unit, _target_text(target)))
         except Exception as exc:  # noqa: BLE001 - one broken benchmark must not hide the rest
             traceback.print_exc()
             rows.append((name, f"failed: {exc}", "", None))

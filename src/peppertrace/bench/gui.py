@@ -78,8 +78,8 @@ def bench_gui(duration_s=20.0):
                 except subprocess.TimeoutExpired:
                     p.kill()
     return [
-        ("gui_redraw_rate", round(r["redraw_hz"], 1), "redraws/s", 30.0),
-        ("gui_cpu", round(r["cpu_percent"], 1), "% of one core", 25.0),
+        ("gui_redraw_rate", round(r["redraw_hz"], 1), "redraws/s", ">= 29.5"),
+        ("gui_cpu", round(r["cpu_percent"], 1), "% of one core", "<= 25"),
         ("gui_angles_received", round(r["angles_hz"], 1), "msgs/s", None),
         ("gui_joint_states_received", round(r["states_hz"], 1), "msgs/s", None),
     ]

@@ -64,7 +64,14 @@ def _time_each(fn, frames, warmup=5):
     return np.array(times)
 
 
-def bench_skeletal(frames=30, models=None):
+def bench_skeletal(frames=60, models=None):
+    """MediaPipe alone against the node's pipeline on the same frames, in a fresh child
+    process: threads that other benchmarks left in this one (rospy's) stall XNNPACK's
+    two-thread inference and would make the figures meaningless."""
+    return _in_child("pipeline", {"frames": frames, "models": models})
+
+
+def _pipeline_bench(frames=60, models=None):
     from ..core import skeletal_config
     from ..core.depth import Intrinsics
     from ..pose import PoseEstimator, available_models
@@ -253,9 +260,13 @@ def _node_rows(feeder, node, model, size, fps, seconds, alone_fps, alone_threads
 def bench_skeletal_node(seconds=4.0, long_seconds=20.0, fps=30.0, models=None):
     """The real node fed like a camera (see _node_bench); run in a child process, because
     rospy allows one node per process and another benchmark may have made this one's."""
-    args = [sys.executable, "-m", "peppertrace.bench.skeletal", "--node-rows",
-            json.dumps({"seconds": seconds, "long_seconds": long_seconds, "fps": fps,
-                        "models": models})]
+    return _in_child("node", {"seconds": seconds, "long_seconds": long_seconds, "fps": fps,
+                              "models": models})
+
+
+def _in_child(which, kwargs):
+    args = [sys.executable, "-m", "peppertrace.bench.skeletal", "--rows", which,
+            json.dumps(kwargs)]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
         p for p in (str(REPO / "src"), os.environ.get("PYTHONPATH")) if p))
     proc = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -263,7 +274,7 @@ def bench_skeletal_node(seconds=4.0, long_seconds=20.0, fps=30.0, models=None):
     for line in reversed(proc.stdout.splitlines()):
         if line.startswith(_ROWS_MARK):
             return [tuple(r) for r in json.loads(line[len(_ROWS_MARK):])]
-    raise RuntimeError(f"node benchmark failed (exit {proc.returncode}): "
+    raise RuntimeError(f"{which} benchmark failed (exit {proc.returncode}): "
                        f"{proc.stderr[-2000:]}")
 
 
@@ -320,9 +331,9 @@ def _node_bench(seconds=4.0, long_seconds=20.0, fps=30.0, models=None, sizes=SIZ
 
 
 def main():
-    if sys.argv[1:2] == ["--node-rows"]:
-        rows = _node_bench(**json.loads(sys.argv[2]))
-        print(_ROWS_MARK + json.dumps(rows), flush=True)
+    if sys.argv[1:2] == ["--rows"]:
+        run = {"node": _node_bench, "pipeline": _pipeline_bench}[sys.argv[2]]
+        print(_ROWS_MARK + json.dumps(run(**json.loads(sys.argv[3]))), flush=True)
         return 0
     rows = bench_skeletal()
     rows += bench_skeletal_node()
