@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS,
-                                     RIGHT_ARM_JOINTS)
+from peppertrace.angle_plot import plot_joint_angles
+from peppertrace.core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
 
 ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
@@ -233,10 +233,6 @@ def _ms(s):
 # --- pictures ----------------------------------------------------------------------------
 def plot_angles(path, recording, run=None):
     """The ten commanded joints over the recording against Pepper's limits (shaded)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     angles = recording["angles"]
     if not angles:
         raise ReportError("the recording holds no /peppertrace/joint_angles: nothing to plot")
@@ -254,29 +250,10 @@ def plot_angles(path, recording, run=None):
             if js:
                 measured = (np.array([tt - track["offset_s"] - t0 for tt, _ in js]),
                             np.array([qq for _, qq in js]))
-    fig, axes = plt.subplots(5, 2, figsize=(11, 10), sharex=True)
-    for i, name in enumerate(ARM_JOINTS):
-        ax = axes[i % 5, i // 5]
-        lo, hi = JOINT_LIMITS[name]
-        ax.axhspan(lo, hi, color="tab:green", alpha=0.12, lw=0)
-        ax.axhline(lo, color="tab:green", lw=0.6)
-        ax.axhline(hi, color="tab:green", lw=0.6)
-        ax.plot(t, q[:, i], color="tab:blue", lw=1.2, drawstyle="steps-post",
-                label="commanded (recorded)")
-        if measured is not None:
-            ax.plot(measured[0], measured[1][:, i], color="tab:orange", lw=0.9, ls="--",
-                    label="simulated Pepper during the replay")
-        ax.set_ylabel(f"{name}\n(rad)", fontsize=8)
-        ax.set_ylim(lo - 0.3, hi + 0.3)
-        ax.tick_params(labelsize=7)
-    for ax in axes[-1]:
-        ax.set_xlabel("t (s) from the first recorded command")
-    axes[0, 0].legend(fontsize=7, loc="lower left")
-    fig.suptitle("PepperTrace demo: the ten commanded arm joints (green: Pepper's limits)",
-                 fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    plot_joint_angles(path, t, q, "PepperTrace demo: the ten commanded arm joints (green: "
+                                  "Pepper's limits)", xlabel="t (s) from the first recorded command",
+                      command_label="commanded (recorded)", steps=True, measured=measured,
+                      measured_label="simulated Pepper during the replay")
 
 
 def contact_sheet(path, recording, moments=8, height=320):

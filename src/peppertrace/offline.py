@@ -27,7 +27,8 @@ import numpy as np
 from .core import skeletal_config
 from .core.config import ConfigError, check_config
 from .core.depth import intrinsics_from_matrix, scale_intrinsics
-from .core.pepper import ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from .angle_plot import plot_joint_angles
+from .core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "skeletal_model.yaml"
 
@@ -187,30 +188,10 @@ def _write_csv(path, rows):
 
 
 def _write_plot(path, rows, title):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     t = np.array([r[0] for r in rows])
     q = np.array([r[1] if r[1] is not None else [np.nan] * 10 for r in rows], dtype=float)
-    fig, axes = plt.subplots(5, 2, figsize=(11, 10), sharex=True)
-    for i, name in enumerate(ARM_JOINTS):
-        ax = axes[i % 5, i // 5]
-        lo, hi = JOINT_LIMITS[name]
-        ax.axhspan(lo, hi, color="tab:green", alpha=0.12, lw=0)
-        ax.axhline(lo, color="tab:green", lw=0.6)
-        ax.axhline(hi, color="tab:green", lw=0.6)
-        ax.plot(t, q[:, i], color="tab:blue", lw=1.2)  # NaN (untracked) leaves a gap
-        ax.set_ylabel(f"{name}\n(rad)", fontsize=8)
-        ax.set_ylim(lo - 0.3, hi + 0.3)
-        ax.tick_params(labelsize=7)
-    for ax in axes[-1]:
-        ax.set_xlabel("t (s)")
-    fig.suptitle(f"Pepper arm commands from {Path(title).name} (green: joint limits, "
-                 f"gaps: no person tracked)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    plot_joint_angles(path, t, q, f"Pepper arm commands from {Path(title).name} (green: joint "
+                                  f"limits, gaps: no person tracked)")
 
 
 class _BagWriter:
