@@ -11,101 +11,29 @@ outcome to: ok, message, recording, steps with times), ~<key> for any key of the
 """
 import json
 import sys
-import threading
 import time
 from pathlib import Path
 
-import rosgraph
 import rospy
-from std_msgs.msg import String
 
-from peppertrace.core.demo_script import (ScriptError, fill, load_script, newest_recording,
-                                          state_active)
+from peppertrace.core.demo_script import ScriptError, fill, load_script, newest_recording
 from peppertrace.paths import config_dir
+from peppertrace.ros.recorder_client import RecorderClient, StepFailed
 
 COMPONENT = "Demo Script"
 
 
-class StepFailed(RuntimeError):
-    pass
-
-
-class DemoScript:
+class DemoScript(RecorderClient):
     def __init__(self, script, commands_topic="/gui/commands", state_topic="/peppertrace/state",
                  demos_topic="/peppertrace/demos", logs_topic="/gui/system_logs"):
+        super().__init__(COMPONENT, commands_topic, state_topic, demos_topic, logs_topic)
         self.script = script
         self.values = dict(script.defaults)
-        self.pub = rospy.Publisher(commands_topic, String, queue_size=10)
-        self.logs = rospy.Publisher(logs_topic, String, queue_size=20)
-        self.state_topic = rospy.resolve_name(state_topic)
-        self.state = None
-        self.demos = None
-        self.demos_seq = 0
-        self.last_error = None
         self.heard = {}          # topic -> monotonic time of its latest message
-        self._cv = threading.Condition()
-        self._subs = [rospy.Subscriber(state_topic, String, self._on_state),
-                      rospy.Subscriber(demos_topic, String, self._on_demos),
-                      rospy.Subscriber(logs_topic, String, self._on_log, queue_size=100)]
         self.done = []
-
-    # --- callbacks ---------------------------------------------------------------------
-    def _on_state(self, msg):
-        with self._cv:
-            self.state = json.loads(msg.data)
-            self._cv.notify_all()
-
-    def _on_demos(self, msg):
-        with self._cv:
-            self.demos = json.loads(msg.data)
-            self.demos_seq += 1
-            self._cv.notify_all()
-
-    def _on_log(self, msg):
-        # Refusals come as WARN, failures as ERROR: either explains a wait that never ends.
-        if msg.data.startswith(("[ERROR]", "[WARN]")) and f"[{COMPONENT}]" not in msg.data:
-            self.last_error = msg.data
 
     def _on_any(self, _msg, topic):
         self.heard[topic] = time.monotonic()
-
-    # --- helpers -----------------------------------------------------------------------
-    def log(self, level, text):
-        {"INFO": rospy.loginfo, "ERROR": rospy.logerr}[level](f"[{COMPONENT}] {text}")
-        self.logs.publish(String(data=f"[{level}] [{COMPONENT}] {text}"))
-
-    def wait(self, predicate, what, timeout):
-        deadline = time.monotonic() + timeout
-        with self._cv:
-            # Polled as well as notified: connection counts change without a message.
-            while not predicate():
-                if rospy.is_shutdown():
-                    raise StepFailed(f"ROS shut down while waiting for {what}")
-                if time.monotonic() > deadline:
-                    states = ", ".join(self.state["states"]) if self.state else "no state yet"
-                    hint = f"; last warning or error on the system log: {self.last_error}" if self.last_error else ""
-                    raise StepFailed(f"timed out after {timeout:g} s waiting for {what} "
-                                     f"(active states: {states}){hint}")
-                self._cv.wait(0.05)
-
-    def active(self, names):
-        return bool(self.state) and any(state_active(self.state["states"], n) for n in names)
-
-    # --- steps -------------------------------------------------------------------------
-    def recorder_listens(self):
-        """The node that publishes the state also takes our commands, connected to us.
-
-        A connection count alone is not enough: the skeletal model subscribes to the command
-        topic too (FILTER), and the recorder latches its state before it subscribes, so the
-        first command could reach only the skeletal model and be lost.
-        """
-        try:
-            pubs, subs, _ = rosgraph.Master(rospy.get_name()).getSystemState()
-        except Exception:  # noqa: BLE001 -- the master is busy: ask again on the next poll
-            return False
-        owners = set(dict(pubs).get(self.state_topic, ()))
-        listeners = set(dict(subs).get(self.pub.resolved_name, ()))
-        return bool(owners & listeners) and self.pub.get_num_connections() >= len(listeners)
 
     def run(self):
         self.wait(lambda: self.state is not None and self.recorder_listens(),
@@ -123,7 +51,7 @@ class DemoScript:
         self.log("INFO", "script completed: every step succeeded")
 
     def do_send(self, step):
-        self.pub.publish(String(data=fill(step.value, self.values)))
+        self.send(fill(step.value, self.values))
 
     def do_wait_state(self, step):
         self.wait(lambda: self.active(step.value), " or ".join(step.value), step.timeout_s)
@@ -136,7 +64,7 @@ class DemoScript:
     def do_find_recording(self, step):
         name = fill(step.value, self.values)
         seq = self.demos_seq
-        self.pub.publish(String(data="LIST_DEMOS"))
+        self.send("LIST_DEMOS")
         found = {}
 
         def ready():

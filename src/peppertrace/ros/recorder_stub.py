@@ -5,77 +5,53 @@ record three messages on it, stop, and replay the bag it was written to (found t
 recorder's demo listing, not by reading log text). It exits 0 when the replay published the
 three messages again, 1 otherwise.
 """
-import json
 import sys
-import threading
-import time
 
 import rospy
 from std_msgs.msg import String
 
+from peppertrace.ros.recorder_client import RecorderClient, StepFailed
+
 TOPIC = "/demonstration_recorder/unit_test"
+TIMEOUT_S = 20.0
 
 
-class Stub:
+class Stub(RecorderClient):
     def __init__(self, commands_topic, state_topic, demos_topic, demo_name):
-        self.pub = rospy.Publisher(commands_topic, String, queue_size=10)
+        super().__init__("Recorder Stub", commands_topic, state_topic, demos_topic)
         self.data = rospy.Publisher(TOPIC, String, queue_size=10)
-        self.state = None
-        self.demos = None
         self.heard = []
         self.demo_name = demo_name
-        self._cv = threading.Condition()
-        rospy.Subscriber(state_topic, String, self._on_state)
-        rospy.Subscriber(demos_topic, String, self._on_demos)
-
-    def _on_state(self, msg):
-        with self._cv:
-            self.state = json.loads(msg.data)
-            self._cv.notify_all()
-
-    def _on_demos(self, msg):
-        with self._cv:
-            self.demos = json.loads(msg.data)
-            self._cv.notify_all()
-
-    def wait(self, predicate, what, timeout=20.0):
-        deadline = time.monotonic() + timeout
-        with self._cv:
-            # Polled as well as notified: connection counts change without a message.
-            while not predicate():
-                if time.monotonic() > deadline or rospy.is_shutdown():
-                    raise RuntimeError(f"timed out waiting for {what}")
-                self._cv.wait(0.05)
 
     def in_state(self, name):
-        return bool(self.state) and name in self.state["states"]
+        return self.active([name])
 
     def send(self, text):
         rospy.loginfo(f"Published: {text}")
-        self.pub.publish(String(text))
+        super().send(text)
 
     def run(self):
-        self.wait(lambda: self.state is not None and self.pub.get_num_connections() > 0,
-                  "the recorder")
+        self.wait(lambda: self.state is not None and self.recorder_listens(), "the recorder",
+                  TIMEOUT_S)
         rospy.loginfo("System ready to start recording")
         self.send(f"RECORD[{TOPIC}]")
         self.send(f"START_RECORD,{self.demo_name}")
-        self.wait(lambda: self.in_state("Logger_Recording"), "Recording")
+        self.wait(lambda: self.in_state("Logger_Recording"), "Recording", TIMEOUT_S)
         for i in range(1, 4):
             self.data.publish(String(f"Unit Test Message {i}"))
             rospy.loginfo(f"Published: Unit Test Message {i}")
             rospy.sleep(0.3)
         self.send("STOP_RECORD")
-        self.wait(lambda: self.in_state("Logger_NotRecording"), "NotRecording")
+        self.wait(lambda: self.in_state("Logger_NotRecording"), "NotRecording", TIMEOUT_S)
         self.demos = None
         self.send("LIST_DEMOS")
-        self.wait(lambda: self.demos is not None, "the demo listing")
+        self.wait(lambda: self.demos is not None, "the demo listing", TIMEOUT_S)
         demo = next(d for d in self.demos if d["name"] == self.demo_name)
         bag = demo["recordings"][-1]["paths"][0]
         sub = rospy.Subscriber(TOPIC, String, lambda m: self.heard.append(m.data))
         self.send(f"START_REPLAY,{bag}")
-        self.wait(lambda: self.in_state("Player_Replaying"), "Replaying")
-        self.wait(lambda: self.in_state("Player_Stopped"), "the end of the replay")
+        self.wait(lambda: self.in_state("Player_Replaying"), "Replaying", TIMEOUT_S)
+        self.wait(lambda: self.in_state("Player_Stopped"), "the end of the replay", TIMEOUT_S)
         rospy.sleep(0.2)
         sub.unregister()
         expected = [f"Unit Test Message {i}" for i in range(1, 4)]
@@ -94,7 +70,7 @@ def main():
                 rospy.get_param("~demo_name", "unit_test"))
     try:
         return stub.run()
-    except (RuntimeError, StopIteration, KeyError, IndexError) as exc:
+    except (StepFailed, StopIteration, KeyError, IndexError) as exc:
         rospy.logerr(f"Unit test FAILED: {exc}")
         return 1
 
