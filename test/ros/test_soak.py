@@ -28,7 +28,10 @@ import pytest
 
 from helpers import roslaunch, stop, wait_until
 
-pytestmark = [pytest.mark.ros, pytest.mark.soak]
+SOAK_S = float(os.environ.get("PEPPERTRACE_SOAK_S", "600"))
+# The suite's 300 s per-test limit would cut a 10-minute soak short: allow its length plus
+# start-up and the final measurement.
+pytestmark = [pytest.mark.ros, pytest.mark.soak, pytest.mark.timeout(SOAK_S + 300)]
 
 REPO = Path(__file__).resolve().parents[2]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
@@ -89,7 +92,7 @@ def test_soak_video_at_30_fps(roscore, rospy_node, tmp_path):
     from sensor_msgs.msg import JointState
     from std_msgs.msg import String
     rospy = rospy_node
-    duration = float(os.environ.get("PEPPERTRACE_SOAK_S", "600"))
+    duration = SOAK_S
     assert VIDEO.exists(), f"{VIDEO} is missing: run scripts/fetch_sample.py (make setup)"
     warmup = min(30.0, duration / 6)
     window = min(60.0, (duration - warmup) / 3)
