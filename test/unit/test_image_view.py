@@ -1,9 +1,9 @@
-"""ros.skeletal_model.image_view: a sensor_msgs/Image's pixels without cv_bridge's copy."""
+"""ros.images.image_view: a sensor_msgs/Image's pixels without cv_bridge's copy."""
 import numpy as np
 import pytest
 from sensor_msgs.msg import Image
 
-from peppertrace.ros.skeletal_model import image_view
+from peppertrace.ros.images import image_view
 
 
 def msg(arr, encoding, step=None, big=False, pad=0):

@@ -17,6 +17,7 @@ from std_msgs.msg import String
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.gui.bridge import Bridge
 from peppertrace.gui.buffers import NameMapper
+from peppertrace.ros.images import image_view
 
 _CHANNELS = {"bgr8": 3, "rgb8": 3, "bgra8": 4, "rgba8": 4, "mono8": 1, "8UC1": 1, "8UC3": 3}
 
@@ -26,13 +27,9 @@ def image_to_bgr(msg):
     channels = _CHANNELS.get(msg.encoding)
     if channels is None:
         raise ValueError(f"feed encoding '{msg.encoding}' is not shown: publish bgr8")
-    row = np.frombuffer(msg.data, dtype=np.uint8)
-    if msg.step < msg.width * channels or len(row) < msg.step * msg.height:
-        raise ValueError(f"feed image {msg.width}x{msg.height} has only {len(row)} bytes")
-    img = row[:msg.step * msg.height].reshape(msg.height, msg.step)[:, :msg.width * channels]
-    img = img.reshape(msg.height, msg.width, channels)
+    img = image_view(msg, np.uint8, channels)
     if channels == 1:
-        img = np.repeat(img, 3, axis=2)
+        img = np.repeat(img[..., None], 3, axis=2)
     elif msg.encoding.startswith("rgb"):
         img = img[..., 2::-1]
     elif channels == 4:

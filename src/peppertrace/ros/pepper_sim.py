@@ -8,31 +8,18 @@ import json
 import sys
 import threading
 
-import numpy as np
 import rospy
 from sensor_msgs.msg import Image, JointState
-from std_msgs.msg import String
+from std_msgs.msg import Header, String
 from trajectory_msgs.msg import JointTrajectory
 
 from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
 from peppertrace.core.robot_config import pepper_sim_config
 from peppertrace.core.sim_controller import SimController, TrajectoryRejected
 from peppertrace.core import stick_figure
+from peppertrace.ros.images import bgr_message
 
 REPORT_MIN_INTERVAL_S = 0.2
-
-
-def image_message(img, stamp, frame_id="torso"):
-    """A bgr8 sensor_msgs/Image from a (h, w, 3) uint8 array (no cv_bridge needed)."""
-    msg = Image()
-    msg.header.stamp = stamp
-    msg.header.frame_id = frame_id
-    msg.height, msg.width = img.shape[:2]
-    msg.encoding = "bgr8"
-    msg.is_bigendian = 0
-    msg.step = msg.width * 3
-    msg.data = np.ascontiguousarray(img, dtype=np.uint8).tobytes()
-    return msg
 
 
 class PepperSim:
@@ -111,7 +98,8 @@ class PepperSim:
                           "the stick figure shows a notice instead")
         img = stick_figure.render_angles(angles, self.cfg["stick_figure_width"],
                                          self.cfg["stick_figure_height"])
-        self.figure_pub.publish(image_message(img, rospy.Time.now()))
+        header = Header(stamp=rospy.Time.now(), frame_id="torso")
+        self.figure_pub.publish(bgr_message(img, header))
 
     def spin(self):
         self.publish_report(force=True)

@@ -31,6 +31,7 @@ from ..core.config import ConfigError, check_config
 from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 from ..core.safety import step_duration
+from .images import bgr_message, image_view
 
 COMPONENT = "Skeletal Model"
 # Colour encodings taken: channels, and how to reach an order MediaPipe or OpenCV reads
@@ -51,33 +52,6 @@ def load_node_config(path, overrides):
                            source=f"{path} with ROS parameters {sorted(overrides)}")
         cfg = skeletal_config.from_dict(cfg, source=str(path))
     return cfg
-
-
-def image_view(msg, dtype, channels):
-    """The pixels of a sensor_msgs/Image as a numpy view of ``msg.data`` (no copy).
-
-    cv_bridge would copy (and convert) every frame; a view costs nothing, and the pixels
-    are copied once, by whoever needs them in another form. Rows padded past the width
-    (``step``) stay a strided view. ValueError names a message whose fields disagree.
-    """
-    dtype = np.dtype(dtype)
-    h, w = int(msg.height), int(msg.width)
-    row = w * channels * dtype.itemsize
-    step = int(msg.step) or row
-    data = msg.data
-    if isinstance(data, str):
-        data = data.encode("latin-1")
-    elif not isinstance(data, (bytes, bytearray, memoryview)):
-        data = np.asarray(data, np.uint8).tobytes()
-    if h <= 0 or w <= 0 or step < row or len(data) < step * h:
-        raise ValueError(f"{msg.encoding} image {w}x{h} with step {msg.step} needs "
-                         f"{max(step, row) * h} bytes, message has {len(data)}")
-    rows = np.frombuffer(data, np.uint8, count=step * h).reshape(h, step)[:, :row]
-    big = bool(msg.is_bigendian)
-    arr = rows.view(dtype.newbyteorder(">" if big else "<"))
-    if dtype.itemsize > 1 and big != (sys.byteorder == "big"):
-        arr = arr.astype(dtype)
-    return arr.reshape((h, w, channels) if channels > 1 else (h, w))
 
 
 def parse_filter_command(text):
@@ -487,9 +461,7 @@ class SkeletalModelNode:
                                 self.cfg["min_visibility"], tracked, copy=False)
         # The camera's header: a feed image and the command made from it share the stamp, so
         # a recording can show each command beside the frame it came from.
-        msg = Image(header=header, height=bgr.shape[0], width=bgr.shape[1], encoding="bgr8",
-                    is_bigendian=0, step=bgr.shape[1] * 3, data=bgr.tobytes())
-        self.pub_feed.publish(msg)
+        self.pub_feed.publish(bgr_message(bgr, header))
 
     def _watch_camera(self):
         last = self._last_color_wall
