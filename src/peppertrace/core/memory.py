@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from . import interfaces
 from .interfaces import InterfaceError
+from .record_topics import arm_command_topics, resolve_selection
 
 
 class MemoryRobot(interfaces.RobotHandler):
@@ -34,35 +35,20 @@ class MemoryRobot(interfaces.RobotHandler):
 
 
 class MemoryLogger(interfaces.DataLogger):
-    KINDS = {"estimated_angles": ["/pepper_dcm/LeftArm_controller/command",
-                                  "/pepper_dcm/RightArm_controller/command",
-                                  "/peppertrace/joint_angles"],
-             "measured_angles": ["/joint_states"]}
-
     def __init__(self):
-        self.topics = list(self.KINDS["estimated_angles"])
+        self.topics = resolve_selection(["estimated_angles"])
         self.active = None
         self.recordings = []
         self.overlaps = 0          # a recording started before the last was closed
         self.fail_next = None
 
     def set_topics(self, selection):
-        topics = []
-        for item in selection:
-            if item.startswith("/"):
-                topics.append(item)
-            elif item in self.KINDS:
-                topics.extend(self.KINDS[item])
-            else:
-                raise InterfaceError(f"unknown data kind '{item}': use one of "
-                                     f"{sorted(self.KINDS)} or a topic name")
-        if not topics:
-            raise InterfaceError("nothing to record: RECORD[<kind or topic>, ...]")
-        self.topics = topics
-        return topics
+        # The same kinds and topic checks as the ROS data logger.
+        self.topics = resolve_selection(selection)
+        return self.topics
 
     def records_arm_commands(self):
-        return any("controller/command" in t for t in self.topics)
+        return any(t in self.topics for t in arm_command_topics())
 
     def start_recording(self, name=None):
         if self.fail_next:
