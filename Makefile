@@ -29,7 +29,7 @@ soak: $(STAMP)
 
 docs: $(STAMP)
 	$(VENV)/bin/peppertrace statecharts export --out docs/statecharts
-	$(PY) -m peppertrace.docs config docs/configuration.md
+	$(PY) -m peppertrace.apps.docs config docs/configuration.md
 	QT_QPA_PLATFORM=offscreen $(PY) -m peppertrace.gui.screenshot docs/gui.png
 
 clean:

@@ -7,5 +7,5 @@ setup(
     version="0.1.0",
     packages=find_packages("src"),
     package_dir={"": "src"},
-    entry_points={"console_scripts": ["peppertrace = peppertrace.cli:main"]},
+    entry_points={"console_scripts": ["peppertrace = peppertrace.apps.cli:main"]},
 )

@@ -1,5 +1,5 @@
 # The scripted sequence `make demo` runs (demo_script node; format in
-# src/peppertrace/core/demo_script.py): connect to the simulated Pepper, demonstrate from the
+# src/peppertrace/core/showcase_script.py): connect to the simulated Pepper, demonstrate from the
 # video, record, stop, replay the recording just made, disconnect.
 defaults:
   robot: sim

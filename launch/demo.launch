@@ -2,7 +2,7 @@
   <!-- `make demo`: the real system on a recorded video, with no robot, camera or display.
        Video driver -> skeletal model -> demonstration recorder (CONNECT,sim brings up the
        simulated Pepper) driven by the demo_script node (config/demo_script.yaml), or by the
-       GUI with gui:=true. Run it through `make demo` / `python -m peppertrace.demo`, which
+       GUI with gui:=true. Run it through `make demo` / `python -m peppertrace.showcase.run`, which
        also starts a private roscore and writes the report; by hand:
          roslaunch peppertrace demo.launch data_dir:=/tmp/demo -->
   <arg name="video" default="$(find peppertrace)/.cache/samples/pose2sim/videos/cam01.mp4"/>

@@ -14,4 +14,4 @@ if [ -n "${DISPLAY:-}" ] && [ "${HEADLESS:-0}" != 1 ]; then
   echo "[demo] DISPLAY is set: opening the GUI (make demo HEADLESS=1 runs the scripted sequence)"
 fi
 # shellcheck disable=SC2086  # DEMO_ARGS is a list of options
-exec .venv/bin/python -m peppertrace.demo $MODE ${DEMO_ARGS:-}
+exec .venv/bin/python -m peppertrace.showcase.run $MODE ${DEMO_ARGS:-}

@@ -172,7 +172,7 @@ SHORTCUTS = [
     ((Qt.Key_F7, Qt.ShiftModifier), ["STOP_REPLAY"]),
     ((Qt.Key_F9, Qt.NoModifier), ["LIST_DEMOS"]),
     ((Qt.Key_2, Qt.AltModifier), ["FILTER,mean"]),
-    # The recorder's keyboard bindings (peppertrace.inputs.keyboard defaults).
+    # The recorder's keyboard bindings (peppertrace.io.inputs.keyboard defaults).
     ((Qt.Key_Space, Qt.NoModifier), ["TOGGLE_RECORD"]),
     ((Qt.Key_D, Qt.NoModifier), ["TOGGLE_DEMONSTRATE"]),
     ((Qt.Key_R, Qt.NoModifier), ["REPLAY_LAST"]),

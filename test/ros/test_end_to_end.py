@@ -4,7 +4,7 @@ The real system runs through launch/demo.launch: the video driver plays one seco
 sample video of a real person (looped), the skeletal model runs MediaPipe on it, the
 demonstration recorder is driven by the demo_script node: CONNECT,sim, demonstrate, record,
 stop, replay the recording, disconnect. This test listens on the topics itself, so the
-tracking error it checks is computed independently of peppertrace.demo_report.
+tracking error it checks is computed independently of peppertrace.showcase.report.
 """
 import json
 import math
@@ -199,7 +199,7 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
 
 
 def test_quick_demo_writes_a_complete_report(tmp_path):
-    """`python -m peppertrace.demo --quick`: its own roscore, every summary key, the PNGs."""
+    """`python -m peppertrace.showcase.run --quick`: its own roscore, every summary key, the PNGs."""
     assert VIDEO.exists(), "run 'make setup' (scripts/fetch_sample.py) for the sample video"
     out = tmp_path / "report"
     env = node_env(dict(os.environ))
@@ -208,7 +208,7 @@ def test_quick_demo_writes_a_complete_report(tmp_path):
     env["PYTHONPATH"] = str(REPO / "src")
     log = tmp_path / "demo.log"
     with open(log, "w") as f:
-        proc = subprocess.run([sys.executable, "-m", "peppertrace.demo", "--quick", "--headless",
+        proc = subprocess.run([sys.executable, "-m", "peppertrace.showcase.run", "--quick", "--headless",
                                "--out", str(out)], env=env, stdout=f, stderr=subprocess.STDOUT,
                               timeout=150, cwd=REPO)
     text = log.read_text()

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import rosbag
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.pepper import (ARM_COMMAND_TOPICS, ARM_JOINTS, LEFT_ARM_JOINTS, MAX_VELOCITY,
                                      REST_POSTURE)

@@ -59,7 +59,7 @@ def test_plain_video_uses_world_landmarks(roscore, rospy_node, tmp_path):
 
 
 def test_realsense_recording_uses_depth(roscore, rospy_node, tmp_path):
-    from peppertrace.realsense_recording import write_realsense_recording
+    from peppertrace.io.realsense_recording import write_realsense_recording
     cap = cv2.VideoCapture(str(VIDEO))
     frames = [cv2.resize(cap.read()[1], (540, 960)) for _ in range(20)]
     cap.release()
@@ -88,7 +88,7 @@ def test_missing_video_says_so(roscore, tmp_path):
 
 
 def test_live_launch_without_camera_says_so(roscore, tmp_path):
-    from peppertrace.realsense import connected_devices
+    from peppertrace.io.realsense import connected_devices
     if connected_devices():
         pytest.skip("a RealSense camera is connected: the no-camera path cannot be checked")
     launch = Launch(roscore, "skeletal_model.launch", log=tmp_path / "launch.log")
@@ -104,7 +104,7 @@ def test_live_launch_without_camera_says_so(roscore, tmp_path):
 def test_frames_scale_to_a_width_with_depth_and_intrinsics():
     from peppertrace.core.depth import Intrinsics
     from peppertrace.ros.video_driver import resize_frame
-    from peppertrace.sources import Frame
+    from peppertrace.io.sources import Frame
     bgr = np.zeros((1920, 1080, 3), np.uint8)
     bgr[:960] = 255                       # top half white
     depth = np.full((1920, 1080), 1500, np.uint16)
@@ -122,7 +122,7 @@ def test_frames_scale_to_a_width_with_depth_and_intrinsics():
 
 def test_a_looped_clip_is_kept_in_memory_up_to_a_limit():
     from peppertrace.ros.video_driver import FrameCache, play
-    from peppertrace.sources import Frame
+    from peppertrace.io.sources import Frame
     frames = [Frame(i / 100, np.zeros((4, 4, 3), np.uint8), None, None, None) for i in range(3)]
     cache = FrameCache(100.0, limit=3 * 48)
     for f in frames:

@@ -5,10 +5,10 @@ import pytest
 
 import yaml
 
-from peppertrace import camera_cli
+from peppertrace.apps import camera as camera_cli
 from peppertrace.core import skeletal_config
 from peppertrace.core.depth import Intrinsics
-from peppertrace.realsense import connected_devices
+from peppertrace.io.realsense import connected_devices
 
 
 def run(*argv):

@@ -6,7 +6,7 @@ import threading
 import numpy as np
 import pytest
 
-from peppertrace.core import commands, demo_library
+from peppertrace.core import commands, recordings
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.filters import filter_names
 from peppertrace.core.memory import (MemoryDisplay, MemoryLibrary, MemoryLogger, MemoryPlayer,
@@ -16,7 +16,7 @@ from peppertrace.gui import config as gui_config
 from peppertrace.gui import model
 from peppertrace.gui.buffers import (JointBuffer, LatestSlot, NameMapper, at_limit,
                                      buffer_capacity)
-from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS
+from peppertrace.io.inputs.keyboard import DEFAULT_KEY_BINDINGS
 
 
 def test_joint_buffer_is_bounded_and_ordered():
@@ -128,7 +128,7 @@ def test_filter_names_are_the_registrys():
 def test_key_names_map_to_qt_key_sequences():
     from PyQt5.QtGui import QKeySequence
 
-    from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS, KEY_NAMES
+    from peppertrace.io.inputs.keyboard import DEFAULT_KEY_BINDINGS, KEY_NAMES
 
     assert [model.qt_key_sequence(k) for k in DEFAULT_KEY_BINDINGS] == \
         ["Space", "D", "R", "Escape"]
@@ -276,7 +276,7 @@ def test_log_levels():
 
 
 def test_demos_in_the_libraries_format(tmp_path):
-    """/peppertrace/demos as core.demo_library makes it (the recorder's RosDemoLibrary with
+    """/peppertrace/demos as core.recordings makes it (the recorder's RosDemoLibrary with
     rosbag's index replaced by `info_of`)."""
     for name in ("demo_1_joint_states.bag", "demo_1_peppertrace_joint_angles.bag",
                  "demo_1_pepper_dcm_LeftArm_controller_command.bag",
@@ -289,7 +289,7 @@ def test_demos_in_the_libraries_format(tmp_path):
     def info_of(path):
         start, end = spans[path.name[:6]]
         return {"start": start, "end": end, "topics": [], "messages": 3}
-    listing = [d.to_dict() for d in demo_library.list_demos(tmp_path, info_of=info_of)]
+    listing = [d.to_dict() for d in recordings.list_demos(tmp_path, info_of=info_of)]
     rows = model.parse_demos(json.dumps(listing, default=str))
     assert [(r.demo, r.index, r.ref, r.active) for r in rows] == [
         ("wave", 1, "wave/demo_1", False), ("wave", 2, "wave/demo_2", False),

@@ -6,9 +6,9 @@ import threading
 import pytest
 
 from peppertrace.core.interfaces import InterfaceError
-from peppertrace.inputs import INPUT_HANDLERS, KeyBindings, KeyboardInput, PedalInput, make_input_handlers
-from peppertrace.inputs.keyboard import decode_keys
-from peppertrace.inputs.pedal import EV_KEY, PedalBindings, key_code
+from peppertrace.io.inputs import INPUT_HANDLERS, KeyBindings, KeyboardInput, PedalInput, make_input_handlers
+from peppertrace.io.inputs.keyboard import decode_keys
+from peppertrace.io.inputs.pedal import EV_KEY, PedalBindings, key_code
 
 
 def collector():

@@ -8,7 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
-from peppertrace import offline
+from peppertrace.apps import offline
 from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
 
 REPO = Path(__file__).resolve().parents[2]

@@ -5,7 +5,7 @@ import sys
 
 from peppertrace.core.demonstration import chart_path
 
-CLI = [sys.executable, "-m", "peppertrace.cli", "statecharts"]
+CLI = [sys.executable, "-m", "peppertrace.apps.cli", "statecharts"]
 
 
 def run(*args):
@@ -43,7 +43,7 @@ def test_check_fails_after_renaming_a_state(tmp_path):
 
 
 def test_configuration_reference_is_current_and_checked(tmp_path):
-    from peppertrace import docs
+    from peppertrace.apps import docs
     from peppertrace.paths import SOURCE_ROOT
 
     assert docs.main(["check", str(SOURCE_ROOT / "docs" / "configuration.md")]) == 0

@@ -102,7 +102,7 @@ def test_cli_reports_one_line_and_no_traceback(tmp_path):
     charts = tmp_path / "charts"
     charts.mkdir()
     write(charts, GOOD.replace("dest: Connecting}", "dest: Nowhere}"))
-    out = subprocess.run([sys.executable, "-m", "peppertrace.cli", "statecharts", "check",
+    out = subprocess.run([sys.executable, "-m", "peppertrace.apps.cli", "statecharts", "check",
                           "--charts", str(charts), "--out", str(tmp_path / "d")],
                          capture_output=True, text=True)
     assert out.returncode == 2

@@ -1,5 +1,5 @@
 """pose.ThreadChooser: many XNNPACK threads on idle cores, one while the cores are busy."""
-from peppertrace.pose import ThreadChooser
+from peppertrace.io.pose import ThreadChooser
 
 
 class Clock:

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
-from peppertrace.demo_report import latency_ms, state_window
+from peppertrace.showcase.report import latency_ms, state_window
 
 
 def test_a_command_is_reached_linearly_by_its_time_from_start_then_held():

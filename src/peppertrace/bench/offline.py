@@ -10,7 +10,7 @@ VIDEO = SOURCE_ROOT / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
 
 
 def bench_offline(video=VIDEO):
-    from peppertrace.cli import build_parser
+    from peppertrace.apps.cli import build_parser
 
     if not Path(video).exists():
         return [("offline: sample video", "missing: run make setup", "", None)]

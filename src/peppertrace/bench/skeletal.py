@@ -74,8 +74,8 @@ def bench_skeletal(frames=60, models=None):
 def _pipeline_bench(frames=60, models=None):
     from ..core import skeletal_config
     from ..core.depth import Intrinsics
-    from ..pose import PoseEstimator, available_models
-    from ..skeletal import SkeletalPipeline
+    from peppertrace.io.pose import PoseEstimator, available_models
+    from peppertrace.io.skeletal import SkeletalPipeline
     rows = []
     for size in SIZES:
         imgs = load_frames(frames, size)
@@ -131,7 +131,7 @@ def _machine_busy_s():
 
 def _inference_alone(model, imgs, threads):
     """fps of PoseEstimator.process alone on ``imgs`` (no ROS, no feeder running)."""
-    from ..pose import PoseEstimator
+    from peppertrace.io.pose import PoseEstimator
     with PoseEstimator(model, threads) as est:
         t = _time_each(lambda i, f: est.process(f), imgs)
     return 1.0 / float(np.mean(t))
@@ -291,7 +291,7 @@ def _node_bench(seconds=4.0, long_seconds=20.0, fps=30.0, models=None, sizes=SIZ
     measured here first, on the same frames, at one thread and at every core, the better
     one reported: the node chooses between those itself (pose.ThreadChooser).
     """
-    from ..pose import available_models, usable_cores
+    from peppertrace.io.pose import available_models, usable_cores
     from ._ros import private_master
     models = models or available_models()
     alone = {}

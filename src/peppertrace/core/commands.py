@@ -16,7 +16,7 @@ accepted forms.
 import re
 from dataclasses import dataclass, field
 
-from .demo_library import check_name
+from peppertrace.core.recordings import check_name
 from .interfaces import InterfaceError
 
 MAX_LENGTH = 4096

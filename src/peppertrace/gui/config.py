@@ -10,7 +10,7 @@ from peppertrace.core.config import (ConfigError, check_config, describe as desc
                                      load_config, positive, ros_name)
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.record_topics import KINDS
-from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
+from peppertrace.io.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
 
 __all__ = ["ConfigError", "SCHEMA", "check", "load_gui_config", "describe"]
 

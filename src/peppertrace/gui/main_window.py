@@ -11,9 +11,9 @@ from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QFileDialog, QGridLayout, 
                              QWidget)
 
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.inputs.keyboard import KeyBindings
+from peppertrace.io.inputs.keyboard import KeyBindings
 from peppertrace.gui import model
-from peppertrace.gui.demo_library import DemoLibrary
+from peppertrace.gui.recordings import DemoLibrary
 from peppertrace.gui.plots import JointPlots
 from peppertrace.gui.stick_figure import StickFigure, figure_positions
 from peppertrace.gui.widgets import FeedView, LogView, StatusLight

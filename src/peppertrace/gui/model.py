@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from peppertrace.core import commands
 from peppertrace.core.addresses import SIM_ADDRESS
 from peppertrace.core.commands import Command, CommandError, format_command
-from peppertrace.core.demo_library import topic_to_what
+from peppertrace.core.recordings import topic_to_what
 from peppertrace.core.filters import filter_names as _registry
 from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
 
@@ -97,7 +97,7 @@ def filter_command(name):
 
 
 # ------------------------------------------------------------------------------- keys
-# The recorder's key names (peppertrace.inputs.keyboard) as Qt key sequences, so one
+# The recorder's key names (peppertrace.io.inputs.keyboard) as Qt key sequences, so one
 # bindings table drives the terminal and the window.
 _QT_KEYS = {"space": "Space", "esc": "Escape", "enter": "Return", "tab": "Tab",
             "backspace": "Backspace", "up": "Up", "down": "Down", "left": "Left",
@@ -112,7 +112,7 @@ def qt_key_sequence(name):
         return f"Shift+{name}" if name.isupper() else name.upper()
     if len(name) == 1:
         return name
-    raise ValueError(f"key {name!r} is not a key name of peppertrace.inputs.keyboard")
+    raise ValueError(f"key {name!r} is not a key name of peppertrace.io.inputs.keyboard")
 
 
 # ------------------------------------------------------------------------------- state
@@ -254,7 +254,7 @@ def log_level(line):
 # ------------------------------------------------------------------------------- demos
 @dataclass
 class RecordingEntry:
-    """One recording of /peppertrace/demos (core/demo_library.py's RecordingInfo.to_dict)."""
+    """One recording of /peppertrace/demos (core/recordings.py's RecordingInfo.to_dict)."""
     demo: str
     index: int
     ref: str
@@ -268,7 +268,7 @@ class RecordingEntry:
 def parse_demos(text):
     """RecordingEntry list (demo by demo, oldest recording first) from /peppertrace/demos JSON.
 
-    ValueError naming what is wrong; the format is core.demo_library's DemoInfo.to_dict().
+    ValueError naming what is wrong; the format is core.recordings's DemoInfo.to_dict().
     """
     try:
         data = json.loads(text)

@@ -64,9 +64,9 @@ def write_demo_bags(data_dir, start=1736154720.0):
     import rospy
     from sensor_msgs.msg import JointState
 
-    from peppertrace.core.demo_library import bag_paths
+    from peppertrace.core.recordings import bag_paths
     from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
-    from peppertrace.ros.demo_library import RosDemoLibrary
+    from peppertrace.ros.recordings import RosDemoLibrary
 
     topics = [DEFAULT_TOPICS[r] for k in ("estimated_angles", "measured_angles")
               for r in KINDS[k]]
@@ -94,7 +94,7 @@ def feed_image(photo=PHOTO):
     """The photo with the skeleton MediaPipe finds drawn on it, as on /mediapipe/image_feed."""
     import cv2
 
-    from peppertrace.pose import PoseEstimator, draw_skeleton
+    from peppertrace.io.pose import PoseEstimator, draw_skeleton
 
     img = cv2.imread(str(photo))
     if img is None:

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import rosgraph
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import DataLogger, InterfaceError
 from peppertrace.core.record_topics import arm_command_topics, resolve_selection, topic_roles
 from peppertrace.ros.bag_info import message_count

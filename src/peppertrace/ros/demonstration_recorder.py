@@ -3,8 +3,6 @@
 ROS callbacks and input devices only parse and post; the node's main loop is the one thread
 that fires triggers, so the machine is never entered twice at once.
 """
-import argparse
-import sys
 from pathlib import Path
 
 import rospy
@@ -15,8 +13,6 @@ from peppertrace.core import commands, recorder_config
 from peppertrace.core.config import ConfigError
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.interfaces import InterfaceError
-from peppertrace.core.statechart.loader import StatechartError
-from peppertrace.paths import config_dir
 
 RECORDER = "Demo Recorder"
 
@@ -25,9 +21,9 @@ class DemonstrationRecorder:
     """The node: builds the components from config, wires inputs to the chart, runs the loop."""
 
     def __init__(self, cfg, config_path, robot=None):
-        from peppertrace.inputs import make_input_handlers
+        from peppertrace.io.inputs import make_input_handlers
         from peppertrace.ros.data_logger import RosbagDataLogger
-        from peppertrace.ros.demo_library import RosDemoLibrary
+        from peppertrace.ros.recordings import RosDemoLibrary
         from peppertrace.ros.information_display import RosInformationDisplay
         from peppertrace.ros.player import BagPlayer
         from peppertrace.ros.robot import make_robot_handler
@@ -110,31 +106,3 @@ class DemonstrationRecorder:
                 part.shutdown()
             except InterfaceError as exc:
                 rospy.logwarn(f"[{RECORDER}] while shutting down: {exc}")
-
-
-def main(argv=None):
-    argv = rospy.myargv(sys.argv if argv is None else argv)[1:]
-    parser = argparse.ArgumentParser(prog="demonstration_recorder")
-    parser.add_argument("--config", default=str(config_dir() / "demonstration_recorder.yaml"))
-    args = parser.parse_args(argv)
-    rospy.init_node("demonstration_recorder")
-    config_path = rospy.get_param("~config", args.config)
-    try:
-        cfg = recorder_config.load(config_path)
-        # Launch arguments override the file for the keys people change per run.
-        for key in ("data_dir", "demo_name"):
-            value = rospy.get_param("~" + key, "")
-            if value:
-                cfg["data_logger"][key] = str(Path(value).expanduser()) if key == "data_dir" else value
-        if rospy.get_param("~robot", ""):
-            cfg["robot"] = rospy.get_param("~robot")
-        node = DemonstrationRecorder(cfg, config_path)
-    except (ConfigError, StatechartError, InterfaceError, ValueError) as exc:
-        rospy.logfatal(f"[{RECORDER}] {exc}")
-        return 2
-    node.spin()
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -5,7 +5,6 @@ Thin shell around peppertrace.core.sim_controller: trajectories in, /joint_state
 figure image. Its parameters are the keys of config/pepper_sim.yaml (private namespace).
 """
 import json
-import sys
 import threading
 
 import rospy
@@ -14,7 +13,6 @@ from std_msgs.msg import Header, String
 from trajectory_msgs.msg import JointTrajectory
 
 from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
-from peppertrace.core.robot_config import pepper_sim_config
 from peppertrace.core.sim_controller import SimController, TrajectoryRejected
 from peppertrace.core import stick_figure
 from peppertrace.ros.images import bgr_message
@@ -116,23 +114,3 @@ class PepperSim:
         finally:
             if timer is not None:
                 timer.shutdown()
-
-
-def main(argv=None):
-    rospy.init_node("pepper_sim", argv=argv)
-    try:
-        cfg = pepper_sim_config(rospy.get_param("~", {}), where="pepper_sim's parameters "
-                                "(config/pepper_sim.yaml)")
-    except ValueError as exc:
-        rospy.logfatal("pepper_sim cannot start: %s", exc)
-        return 2
-    sim = PepperSim(cfg)
-    rospy.loginfo("pepper_sim: Pepper's arms at rest, listening on %s and %s, publishing %s at "
-                  "%g Hz", cfg["left_command_topic"], cfg["right_command_topic"],
-                  cfg["joint_states_topic"], cfg["rate_hz"])
-    sim.spin()
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))

@@ -15,7 +15,7 @@ import rospy
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import InterfaceError, Player
 from peppertrace.core.record_topics import topic_roles
 from peppertrace.core.replay import ARMS, Recording, arm_vectors, lead_in_for_arms, sanitise

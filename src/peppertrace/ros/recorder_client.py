@@ -12,7 +12,7 @@ import rosgraph
 import rospy
 from std_msgs.msg import String
 
-from peppertrace.core.demo_script import state_active
+from peppertrace.core.showcase_script import state_active
 
 
 class StepFailed(RuntimeError):

@@ -5,7 +5,6 @@ record three messages on it, stop, and replay the bag it was written to (found t
 recorder's demo listing, not by reading log text). It exits 0 when the replay published the
 three messages again, 1 otherwise.
 """
-import sys
 
 import rospy
 from std_msgs.msg import String
@@ -60,20 +59,3 @@ class Stub(RecorderClient):
             f"Replay published {self.heard}; expected {expected}")
         rospy.loginfo("Unit test sequence completed." if ok else "Unit test FAILED.")
         return 0 if ok else 1
-
-
-def main():
-    rospy.init_node("demonstration_recorder_stub")
-    stub = Stub(rospy.get_param("~commands_topic", "/gui/commands"),
-                rospy.get_param("~state_topic", "/peppertrace/state"),
-                rospy.get_param("~demos_topic", "/peppertrace/demos"),
-                rospy.get_param("~demo_name", "unit_test"))
-    try:
-        return stub.run()
-    except (StepFailed, StopIteration, KeyError, IndexError) as exc:
-        rospy.logerr(f"Unit test FAILED: {exc}")
-        return 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,7 +1,7 @@
 """The skeletal_model node: camera frames in, Pepper arm commands out.
 
 Threads: rospy's callbacks only store the newest frame (and count what they replace); one
-worker thread runs the pipeline (peppertrace.skeletal) on the newest frame; the main loop
+worker thread runs the pipeline (peppertrace.io.skeletal) on the newest frame; the main loop
 draws and publishes the image feed at its own rate (the latest frame is shared under a lock)
 and watches for the camera going silent. Nothing is published when a needed landmark is
 missing, so Pepper's controllers hold the last command.
@@ -11,8 +11,6 @@ service (the statechart's Demonstrating state calls it), or from start with
 ``start_enabled``. Private ROS parameters named like config keys override the file.
 """
 import json
-import os
-import sys
 import threading
 import time
 from collections import deque
@@ -69,7 +67,7 @@ def parse_filter_command(text):
 
 class SkeletalModelNode:
     def __init__(self, cfg, pipeline=None):
-        from ..skeletal import SkeletalPipeline  # MediaPipe: slow import, after config checks
+        from peppertrace.io.skeletal import SkeletalPipeline  # MediaPipe: slow import, after config checks
         self.cfg = cfg
         self.pipeline = pipeline or SkeletalPipeline(cfg, adaptive_threads=True)
         self.valid_filters = self.pipeline.filter_names()
@@ -445,7 +443,7 @@ class SkeletalModelNode:
         self._watch_camera()
 
     def _publish_feed(self):
-        from ..pose import draw_skeleton
+        from peppertrace.io.pose import draw_skeleton
         with self._feed_lock:
             if self._feed is None or self._feed_seq == self._feed_sent:
                 return
@@ -519,32 +517,3 @@ class SkeletalModelNode:
                       f"{s['dropped']} dropped (inference slower than the camera), "
                       f"{s['published']} commands, {s['bad_frames']} bad frames")
         self.pipeline.close()
-
-
-def private_overrides():
-    out = {}
-    for key in skeletal_config.SCHEMA:
-        if rospy.has_param("~" + key):
-            out[key] = rospy.get_param("~" + key)
-    return out
-
-
-def main(argv=None):
-    rospy.init_node("skeletal_model")
-    path = rospy.get_param("~config", str(DEFAULT_CONFIG))
-    try:
-        cfg = load_node_config(path, private_overrides())
-    except ConfigError as exc:
-        rospy.logfatal(str(exc))
-        return 2
-    try:
-        node = SkeletalModelNode(cfg)
-    except ValueError as exc:  # model not installed, unknown filter...
-        rospy.logfatal(f"{path}: {exc}")
-        return 2
-    node.run()
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,7 +1,7 @@
 """The demo script format: the default script loads, bad scripts name the step and the fix."""
 import pytest
 
-from peppertrace.core.demo_script import (ScriptError, fill, load_script, newest_recording,
+from peppertrace.core.showcase_script import (ScriptError, fill, load_script, newest_recording,
                                           parse_script, state_active)
 from peppertrace.paths import config_dir
 

@@ -1,4 +1,4 @@
-"""`make demo` / `python -m peppertrace.demo`: the whole system on a real recording, no robot.
+"""`make demo` / `python -m peppertrace.showcase.run`: the whole system on a real recording, no robot.
 
 Starts a private roscore (its own port, ROS_HOME and logs inside the report folder), records
 the run's topics with `rosbag record`, runs launch/demo.launch (video driver on the sample
@@ -112,7 +112,7 @@ def follow(path, stop_event, marker="[Demo Script]"):
 
 
 def record_run(env, bag, log):
-    from peppertrace.demo_report import RUN_BAG_TOPICS
+    from peppertrace.showcase.report import RUN_BAG_TOPICS
     return start(["rosbag", "record", "--lz4", "-O", str(bag), *RUN_BAG_TOPICS], env, log)
 
 
@@ -197,7 +197,7 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
     if not paths:
         raise DemoError("no recording was made, so there is nothing to report: in the GUI, "
                         f"RECORD and START_RECORD while demonstrating (logs: {launch_log})")
-    from peppertrace.demo_report import write_report
+    from peppertrace.showcase.report import write_report
     summary = write_report(out, run_bag, paths, extra={
         "video": str(video), "run_s": round(ran_s, 1), "mode": "gui" if gui else "scripted",
         "recording": result.get("recording"),
@@ -219,7 +219,7 @@ def _script_result(path, gui, log):
 
 
 def _newest_recording(data):
-    from peppertrace.core import demo_library as lib
+    from peppertrace.core import recordings as lib
     best = None
     for demo in sorted(p for p in Path(data).glob("*") if p.is_dir()):
         for rec in lib.recordings_in(demo):
@@ -229,7 +229,7 @@ def _newest_recording(data):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m peppertrace.demo", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m peppertrace.showcase.run", description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", help="report folder (default report/demo-<timestamp>)")
     parser.add_argument("--video", help=f"video of a person (default {DEFAULT_VIDEO})")
     mode = parser.add_mutually_exclusive_group()

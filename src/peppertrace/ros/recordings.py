@@ -1,7 +1,7 @@
 """The demo library on disk, with each bag's length and topics read by rosbag."""
 from pathlib import Path
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import DemoLibrary
 from peppertrace.ros.bag_info import bag_summary
 

@@ -9,9 +9,9 @@ from collections import namedtuple
 
 import numpy as np
 
-from .core.arm_pipeline import ArmPipeline
-from .core.depth import depth_problem, lift_landmarks
-from .pose import ARM_LANDMARKS, PoseEstimator
+from peppertrace.core.arm_pipeline import ArmPipeline
+from peppertrace.core.depth import depth_problem, lift_landmarks
+from peppertrace.io.pose import ARM_LANDMARKS, PoseEstimator
 
 FrameResult = namedtuple("FrameResult", "pose points mode step problem")
 FrameResult.__doc__ = """pose: PoseResult or None (nobody); points: (33, 3) or None; mode:

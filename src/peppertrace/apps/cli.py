@@ -59,7 +59,7 @@ def build_parser():
     sc.add_argument("--out", default=str(DIAGRAMS), help="diagram folder (default %(default)s)")
     sc.add_argument("--charts", default=str(STATECHARTS), help="statechart folder (default %(default)s)")
     sc.set_defaults(func=cmd_statecharts)
-    from peppertrace import camera_cli, offline
+    from peppertrace.apps import camera as camera_cli, offline
 
     offline.add_parser(sub)
     camera_cli.add_parser(sub)

@@ -18,7 +18,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .core.depth import Intrinsics
+from peppertrace.core.depth import Intrinsics
 
 Frame = namedtuple("Frame", "t bgr depth depth_scale intrinsics")
 VIDEO_EXTENSIONS = (".mp4", ".avi", ".mov", ".mkv", ".m4v", ".webm")

@@ -12,7 +12,7 @@ import threading
 from types import MappingProxyType
 
 from peppertrace.core.interfaces import InterfaceError
-from peppertrace.inputs.base import InputHandler, check_command
+from peppertrace.io.inputs.base import InputHandler, check_command
 
 EV_KEY = 1          # linux/input-event-codes.h
 KEY_DOWN = 1        # 0 is release, 2 is auto-repeat: a held pedal acts once

@@ -62,8 +62,8 @@ def stream(width, height, fps, align):
     from cv_bridge import CvBridge
     from sensor_msgs.msg import CameraInfo, Image
 
-    from ..realsense import NoCameraError, color_intrinsics, start_pipeline
-    from .video_driver import camera_info_msg, depth_in_millimetres
+    from peppertrace.io.realsense import NoCameraError, color_intrinsics, start_pipeline
+    from peppertrace.ros.video_driver import camera_info_msg, depth_in_millimetres
 
     rospy.init_node("camera")
     try:

@@ -1,6 +1,6 @@
 """`peppertrace offline INPUT --out DIR [--filter NAME]`: the skeletal model without ROS.
 
-Runs the node's own pipeline (peppertrace.skeletal) over a RealSense recording, a video file
+Runs the node's own pipeline (peppertrace.io.skeletal) over a RealSense recording, a video file
 or an image folder, frame by frame (none dropped), and writes into DIR:
 
 - angles.csv: ``t,tracked,`` then the ten joints (ARM_JOINTS order) per input frame; ``t`` in
@@ -24,13 +24,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .core import skeletal_config
-from .core.config import ConfigError, check_config
-from .core.depth import intrinsics_from_matrix, scale_intrinsics
-from .angle_plot import plot_joint_angles
-from .core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from peppertrace.core import skeletal_config
+from peppertrace.core.config import ConfigError, check_config
+from peppertrace.core.depth import intrinsics_from_matrix, scale_intrinsics
+from peppertrace.io.angle_plot import plot_joint_angles
+from peppertrace.core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "skeletal_model.yaml"
+DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
 
 class OfflineError(Exception):
@@ -101,8 +101,8 @@ class _Progress:
 def process(input_path, out_dir, filter_name=None, model=None, config=None, max_frames=None,
             fps=None, progress=False):
     """Run the pipeline over ``input_path`` and write the outputs; returns the summary."""
-    from .skeletal import SkeletalPipeline
-    from .sources import SourceError, open_source
+    from peppertrace.io.skeletal import SkeletalPipeline
+    from peppertrace.io.sources import SourceError, open_source
 
     cfg = skeletal_config.load(config or DEFAULT_CONFIG)
     overrides = {k: v for k, v in (("filter", filter_name), ("model", model)) if v}

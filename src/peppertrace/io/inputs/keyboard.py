@@ -11,7 +11,7 @@ import threading
 from types import MappingProxyType
 
 from peppertrace.core.interfaces import InterfaceError
-from peppertrace.inputs.base import InputHandler, check_command
+from peppertrace.io.inputs.base import InputHandler, check_command
 
 DEFAULT_KEY_BINDINGS = MappingProxyType({
     "space": "TOGGLE_RECORD",

@@ -9,15 +9,11 @@ Parameters: ~script (default config/demo_script.yaml), ~result (a JSON file to w
 outcome to: ok, message, recording, steps with times), ~<key> for any key of the script's
 `defaults`, and the topics ~commands_topic, ~state_topic, ~demos_topic, ~logs_topic.
 """
-import json
-import sys
 import time
-from pathlib import Path
 
 import rospy
 
-from peppertrace.core.demo_script import ScriptError, fill, load_script, newest_recording
-from peppertrace.paths import config_dir
+from peppertrace.core.showcase_script import ScriptError, fill, load_script, newest_recording
 from peppertrace.ros.recorder_client import RecorderClient, StepFailed
 
 COMPONENT = "Demo Script"
@@ -93,49 +89,3 @@ class DemoScript(RecorderClient):
                       f"{step.value} to be quiet for {step.quiet_s:g} s", step.timeout_s)
         finally:
             sub.unregister()
-
-
-def _write_result(path, result):
-    if path:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        Path(path).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
-
-
-def main(argv=None):
-    rospy.init_node("demo_script")
-    path = rospy.get_param("~script", str(config_dir() / "demo_script.yaml"))
-    result_path = rospy.get_param("~result", "")
-    result = {"ok": False, "script": path, "message": "", "recording": None, "steps": []}
-    try:
-        probe = load_script(path)
-        overrides = {k: rospy.get_param("~" + k) for k in probe.defaults
-                     if rospy.has_param("~" + k) and rospy.get_param("~" + k) != ""}
-        script = load_script(path, overrides)
-    except ScriptError as exc:
-        rospy.logfatal(f"[{COMPONENT}] {exc}")
-        result["message"] = str(exc)
-        _write_result(result_path, result)
-        return 2
-    node = DemoScript(script, *(rospy.get_param("~" + k, d) for k, d in (
-        ("commands_topic", "/gui/commands"), ("state_topic", "/peppertrace/state"),
-        ("demos_topic", "/peppertrace/demos"), ("logs_topic", "/gui/system_logs"))))
-    code = 0
-    try:
-        node.run()
-        result.update(ok=True, message="every step succeeded")
-    except StepFailed as exc:
-        step = len(node.done) + 1
-        text = f"step {step} failed: {exc}"
-        node.log("ERROR", text)
-        result["message"] = text
-        code = 1
-    result["recording"] = node.values.get("recording")
-    result["recording_paths"] = node.values.get("recording_paths", [])
-    result["steps"] = node.done
-    _write_result(result_path, result)
-    rospy.sleep(0.3)   # let the last log line leave
-    return code
-
-
-if __name__ == "__main__":
-    sys.exit(main())

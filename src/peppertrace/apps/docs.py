@@ -1,7 +1,7 @@
 """Documentation generated from the code, so it cannot drift: the configuration reference.
 
-    python -m peppertrace.docs config OUT.md     (make docs)
-    python -m peppertrace.docs check OUT.md      (make test: fails when OUT.md is stale)
+    python -m peppertrace.apps.docs config OUT.md     (make docs)
+    python -m peppertrace.apps.docs check OUT.md      (make test: fails when OUT.md is stale)
 """
 import sys
 from pathlib import Path

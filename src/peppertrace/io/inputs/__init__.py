@@ -4,9 +4,9 @@
 config enables, e.g. ``{"keyboard": {}, "pedal": {"device": "PCsensor FootSwitch"}}``.
 """
 from peppertrace.core.interfaces import InterfaceError
-from peppertrace.inputs.base import InputHandler
-from peppertrace.inputs.keyboard import KeyBindings, KeyboardInput
-from peppertrace.inputs.pedal import PedalInput
+from peppertrace.io.inputs.base import InputHandler
+from peppertrace.io.inputs.keyboard import KeyBindings, KeyboardInput
+from peppertrace.io.inputs.pedal import PedalInput
 
 INPUT_HANDLERS = {
     "keyboard": KeyboardInput,
@@ -24,7 +24,7 @@ def make_input_handlers(config, emit, display=None):
             handlers.append(INPUT_HANDLERS[name](emit, display, **(options or {})))
         except TypeError as e:
             raise InterfaceError(f"input {name!r} has a wrong option ({e}): see "
-                                 f"peppertrace.inputs.{name} for its options") from None
+                                 f"peppertrace.io.inputs.{name} for its options") from None
     return handlers
 
 

@@ -42,7 +42,7 @@ def start_pipeline(width, height, fps, depth=True, record_to=None):
 
 
 def color_intrinsics(profile):
-    from .core.depth import Intrinsics
+    from peppertrace.core.depth import Intrinsics
     import pyrealsense2 as rs
     i = profile.get_stream(rs.stream.color).as_video_stream_profile().get_intrinsics()
     return Intrinsics(i.fx, i.fy, i.ppx, i.ppy), (i.width, i.height)

@@ -11,9 +11,9 @@ import sys
 import time
 from pathlib import Path
 
-from .realsense import NoCameraError
+from peppertrace.io.realsense import NoCameraError
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "skeletal_model.yaml"
+DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
 
 def add_parser(subparsers):
@@ -53,8 +53,8 @@ def update_config_text(text, intrinsics, size):
 
 
 def run_intrinsics(args):
-    from .core import skeletal_config
-    from .realsense import color_intrinsics, start_pipeline
+    from peppertrace.core import skeletal_config
+    from peppertrace.io.realsense import color_intrinsics, start_pipeline
     try:
         pipe, profile = start_pipeline(args.width, args.height, 15, depth=False)
     except NoCameraError as exc:
@@ -77,7 +77,7 @@ def run_intrinsics(args):
 
 
 def run_record(args):
-    from .realsense import start_pipeline
+    from peppertrace.io.realsense import start_pipeline
     try:
         pipe, _ = start_pipeline(args.width, args.height, args.fps, record_to=args.out)
     except NoCameraError as exc:

@@ -3,7 +3,7 @@ import os
 
 import pytest
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.record_topics import kinds_of, resolve_selection
 

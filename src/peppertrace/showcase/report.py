@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from peppertrace.angle_plot import plot_joint_angles
+from peppertrace.io.angle_plot import plot_joint_angles
 from peppertrace.core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
 

@@ -11,7 +11,7 @@ import rospy
 
 from peppertrace.gui.config import OVERRIDES, ConfigError, apply_overrides, load_gui_config
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "demonstration_gui.yaml"
+DEFAULT_CONFIG = Path(__file__).resolve().parents[4] / "config" / "demonstration_gui.yaml"
 
 
 def default_config_path():
