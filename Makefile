@@ -30,7 +30,8 @@ soak: $(STAMP)
 docs: $(STAMP)
 	$(VENV)/bin/peppertrace statecharts export --out docs/statecharts
 	$(PY) -m peppertrace.apps.docs config docs/configuration.md
-	QT_QPA_PLATFORM=offscreen $(PY) -m peppertrace.gui.screenshot docs/gui.png
+	$(PY) -m peppertrace.apps.docs architecture docs/ARCHITECTURE.md
+	QT_QPA_PLATFORM=offscreen $(PY) -m peppertrace.apps.screenshot docs/gui.png
 
 clean:
 	rm -rf $(VENV) .cache build .pytest_cache

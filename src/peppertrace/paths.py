@@ -20,5 +20,10 @@ def statecharts_dir():
     return package_root() / "statecharts"
 
 
+def demonstration_chart():
+    """statecharts/demonstration.yaml: the chart DemonstrationModel is written for."""
+    return statecharts_dir() / "demonstration.yaml"
+
+
 def config_dir():
     return package_root() / "config"

@@ -1,7 +1,7 @@
 """Screenshots: the window with sample traffic over a real master, and the docs command.
 
 Both write into tmp_path; docs/gui.png changes only through `make docs`
-(python -m peppertrace.gui.screenshot docs/gui.png).
+(python -m peppertrace.apps.screenshot docs/gui.png).
 """
 import subprocess
 import sys
@@ -17,8 +17,8 @@ from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import String
 
 from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
-from peppertrace.gui import sample
-from peppertrace.gui.screenshot import WINDOW_SIZE
+from peppertrace.apps import gui_sample as sample
+from peppertrace.apps.screenshot import WINDOW_SIZE
 from peppertrace.gui.stick_figure import ARM_COLOURS
 
 REPO = Path(__file__).resolve().parents[2]
@@ -105,7 +105,7 @@ def test_docs_screenshot_command(tmp_path):
     out = tmp_path / "shot.png"
     env = {"PATH": "/usr/bin:/bin", "HOME": str(tmp_path), "QT_QPA_PLATFORM": "offscreen",
            "PYTHONPATH": str(REPO / "src")}
-    run = subprocess.run([sys.executable, "-m", "peppertrace.gui.screenshot", str(out)],
+    run = subprocess.run([sys.executable, "-m", "peppertrace.apps.screenshot", str(out)],
                          env=env, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr[-3000:]
     assert f"wrote {out} (1600x980)" in run.stdout
@@ -119,7 +119,7 @@ def test_docs_screenshot_command(tmp_path):
     assert near((0, 220, 0)) > 300
     assert np.all(bgr == (0xf0, 0xc5, 0x36), axis=2).sum() > 800
     # A folder that does not exist: a message, not a traceback.
-    bad = subprocess.run([sys.executable, "-m", "peppertrace.gui.screenshot",
+    bad = subprocess.run([sys.executable, "-m", "peppertrace.apps.screenshot",
                           str(tmp_path / "no" / "such" / "x.png")],
                          env=env, capture_output=True, text=True, timeout=120)
     assert bad.returncode == 1 and "cannot write" in bad.stderr

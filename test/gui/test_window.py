@@ -13,7 +13,8 @@ from std_msgs.msg import String
 
 from conftest import allow_all
 from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
-from peppertrace.gui import model, sample
+from peppertrace.apps import gui_sample as sample
+from peppertrace.gui import model
 
 pytestmark = [pytest.mark.gui, pytest.mark.ros]
 

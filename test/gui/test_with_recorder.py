@@ -8,7 +8,8 @@ from PyQt5.QtWidgets import QMessageBox
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros"))
 from helpers import roslaunch, stop  # noqa: E402  (test/ros/helpers.py)
-from peppertrace.gui import model, sample  # noqa: E402
+from peppertrace.apps import gui_sample as sample
+from peppertrace.gui import model  # noqa: E402
 from peppertrace.gui.config import SCHEMA  # noqa: E402
 
 pytestmark = [pytest.mark.gui, pytest.mark.ros]

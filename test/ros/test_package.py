@@ -46,8 +46,8 @@ def test_catkin_workspace_builds_and_installs(tmp_path):
     # The installed package loads its chart from the share folder through rospkg.
     env["PYTHONPATH"] = str(install / "lib" / "python3" / "dist-packages")
     env["ROS_PACKAGE_PATH"] = str(install / "share")
-    code = ("import peppertrace.core.demonstration as d, peppertrace, pathlib; "
-            "print(peppertrace.__file__); print(d.chart_path())")
+    code = ("import peppertrace.paths as d, peppertrace, pathlib; "
+            "print(peppertrace.__file__); print(d.demonstration_chart())")
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
                          capture_output=True, text=True)
     assert out.returncode == 0, out.stderr

@@ -5,8 +5,9 @@ from hypothesis import strategies as st
 
 from peppertrace.core.commands import (FORMS, Command, CommandError, format_command, parse,
                                        valid_name)
-from peppertrace.core.demonstration import DemonstrationModel, chart_path
+from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.statechart.loader import load_chart
+from peppertrace.paths import demonstration_chart
 
 
 @pytest.mark.parametrize("text,expected", [
@@ -68,7 +69,7 @@ def test_unknown_command_lists_the_accepted_forms():
 
 
 def test_every_chart_command_is_in_the_grammar_and_back():
-    chart = load_chart(chart_path(), DemonstrationModel)
+    chart = load_chart(demonstration_chart(), DemonstrationModel)
     commands = set(chart.command_to_trigger())
     assert commands == set(FORMS) - {"FILTER"}
     for command, trigger in chart.command_to_trigger().items():

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.memory import (MemoryDisplay, MemoryLibrary, MemoryLogger, MemoryPlayer,
                                      MemoryRobot, MemorySkeletalModel, Recording)
+from peppertrace.paths import demonstration_chart
 
 ARM_BAG = "/data/demo/demo_1_pepper_dcm_LeftArm_controller_command.bag"
 PLAIN_BAG = "/data/unit_test/demo_1_demonstration_recorder_unit_test.bag"
@@ -28,7 +29,8 @@ class Rig:
         self.display = MemoryDisplay()
         self.library = MemoryLibrary({"wave": ["/data/wave/demo_1_x.bag"]})
         self.sc = DemonstrationModel.start(self.robot, self.logger, self.player, self.skeletal,
-                                           self.display, library=self.library)
+                                           self.display, library=self.library,
+                                           path=demonstration_chart())
         self.model = self.sc.model
 
     def fire(self, trigger, **kw):

@@ -5,7 +5,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from peppertrace.gui.screenshot import WINDOW_SIZE
+from peppertrace.apps.screenshot import WINDOW_SIZE
 
 PNG = Path(__file__).resolve().parents[2] / "docs" / "gui.png"
 

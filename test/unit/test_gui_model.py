@@ -17,6 +17,7 @@ from peppertrace.gui import model
 from peppertrace.gui.buffers import (JointBuffer, LatestSlot, NameMapper, at_limit,
                                      buffer_capacity)
 from peppertrace.io.inputs.keyboard import DEFAULT_KEY_BINDINGS
+from peppertrace.paths import demonstration_chart
 
 
 def test_joint_buffer_is_bounded_and_ordered():
@@ -161,7 +162,7 @@ def test_state_parsing_and_refusals():
 def chart():
     return DemonstrationModel.start(MemoryRobot(), MemoryLogger(), MemoryPlayer(),
                                     MemorySkeletalModel(), MemoryDisplay(),
-                                    library=MemoryLibrary())
+                                    library=MemoryLibrary(), path=demonstration_chart())
 
 
 ROBOT_STEPS = {
@@ -192,7 +193,7 @@ def real_state(robot, recording=False, replaying=False):
     player = MemoryPlayer({"plain": Recording("/d/unit_test/demo_1_x.bag", False)})
     sc = DemonstrationModel.start(robot_handler, MemoryLogger(), player,
                                   MemorySkeletalModel(), MemoryDisplay(),
-                                  library=MemoryLibrary())
+                                  library=MemoryLibrary(), path=demonstration_chart())
     steps = list(ROBOT_STEPS[robot])
     if replaying:
         steps.append(("start_replay", {"what": "plain"}))

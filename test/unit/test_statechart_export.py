@@ -3,7 +3,7 @@ import shutil
 import subprocess
 import sys
 
-from peppertrace.core.demonstration import chart_path
+from peppertrace.paths import demonstration_chart
 
 CLI = [sys.executable, "-m", "peppertrace.apps.cli", "statecharts"]
 
@@ -30,7 +30,7 @@ def test_committed_diagrams_are_current():
 def test_check_fails_after_renaming_a_state(tmp_path):
     charts = tmp_path / "charts"
     charts.mkdir()
-    shutil.copy(chart_path(), charts / "demonstration.yaml")
+    shutil.copy(demonstration_chart(), charts / "demonstration.yaml")
     assert run("export", "--charts", str(charts), "--out", str(tmp_path / "d")).returncode == 0
     assert run("check", "--charts", str(charts), "--out", str(tmp_path / "d")).returncode == 0
     yaml_file = charts / "demonstration.yaml"

@@ -7,10 +7,11 @@ from pathlib import Path
 import pytest
 import yaml
 
-from peppertrace.core.demonstration import DemonstrationModel, chart_path
+from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.statechart.loader import StatechartError, load_chart
+from peppertrace.paths import demonstration_chart
 
-GOOD = chart_path().read_text()
+GOOD = demonstration_chart().read_text()
 
 
 def write(tmp_path, text, name="demonstration.yaml"):
@@ -30,7 +31,7 @@ def error_for(tmp_path, text):
 
 
 def test_the_shipped_chart_loads():
-    chart = load_chart(chart_path(), DemonstrationModel)
+    chart = load_chart(demonstration_chart(), DemonstrationModel)
     assert chart.regions == ("PepperTrace_Logger", "PepperTrace_Player", "PepperTrace_Robot")
     assert "PepperTrace_Robot_Connected_Demonstrating_Tracking" in chart.state_names
 
@@ -109,3 +110,13 @@ def test_cli_reports_one_line_and_no_traceback(tmp_path):
     assert "Traceback" not in out.stderr
     assert out.stderr.strip().count("\n") == 0
     assert "dest 'Nowhere' is not a state here" in out.stderr
+
+
+def test_registry_loads_the_model_the_caller_registers(tmp_path):
+    from peppertrace.apps.cli import DEFAULT_MODEL, MODELS
+    from peppertrace.core.statechart.registry import load_any
+
+    chart = load_any(demonstration_chart(), MODELS, DEFAULT_MODEL)
+    assert chart.model == "DemonstrationModel" and chart.path == demonstration_chart()
+    with pytest.raises(StatechartError, match="unknown model 'DemonstrationModel'; known: \\[\\]"):
+        load_any(demonstration_chart(), {}, DEFAULT_MODEL)

@@ -2,8 +2,9 @@
 import numpy as np
 import pytest
 
-from peppertrace.core import pepper, stick_figure
-from peppertrace.core.stick_figure import COLOURS, draw_stick_figure
+from peppertrace.core import pepper
+from peppertrace.io import stick_figure
+from peppertrace.io.stick_figure import COLOURS, draw_stick_figure
 
 W, H = 480, 240
 

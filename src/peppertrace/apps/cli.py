@@ -13,6 +13,10 @@ from peppertrace.paths import package_root
 
 STATECHARTS = package_root() / "statecharts"
 DIAGRAMS = package_root() / "docs" / "statecharts"
+# The application's statechart models, by the name a chart's `model:` key gives; a chart
+# without the key is the demonstration chart.
+MODELS = {"DemonstrationModel": "peppertrace.core.demonstration:DemonstrationModel"}
+DEFAULT_MODEL = "DemonstrationModel"
 
 
 def _charts(directory):
@@ -21,7 +25,7 @@ def _charts(directory):
     files = sorted(Path(directory).glob("*.yaml"))
     if not files:
         raise SystemExit(f"peppertrace: no statecharts (*.yaml) in {directory}")
-    return [load_any(f) for f in files]
+    return [load_any(f, MODELS, DEFAULT_MODEL) for f in files]
 
 
 def cmd_statecharts(args):

@@ -6,35 +6,13 @@ GUI benchmark and the screenshot. The left elbow straightens to its limit now an
 limit highlight shows.
 """
 import argparse
-import math
 import sys
 import time
 
 import numpy as np
 
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS, OTHER_JOINTS_AT_REST
-
-LOWS = np.array([JOINT_LIMITS[j][0] for j in ARM_JOINTS])
-HIGHS = np.array([JOINT_LIMITS[j][1] for j in ARM_JOINTS])
-
-
-def gesture(t):
-    """Ten angles at time t (s): right hand waves above the shoulder, left arm swings."""
-    w = 2 * math.pi * 0.5
-    q = np.array([
-        0.9 + 0.5 * math.sin(w * 0.5 * t),          # LShoulderPitch: swings fore and aft
-        0.25 + 0.15 * math.sin(w * 0.5 * t + 1.0),  # LShoulderRoll
-        -1.2 + 0.3 * math.sin(w * 0.3 * t),         # LElbowYaw
-        -0.35 - 0.4 * math.sin(w * 0.5 * t),        # LElbowRoll: straight (limit) at times
-        0.0 + 0.6 * math.sin(w * 0.4 * t),          # LWristYaw
-        -0.9 + 0.1 * math.sin(w * t),               # RShoulderPitch: arm raised
-        -0.35 - 0.25 * math.sin(w * t),             # RShoulderRoll: waving out and in
-        1.5 + 0.2 * math.sin(w * t + 0.5),          # RElbowYaw
-        1.0 + 0.45 * math.sin(w * t + 1.2),         # RElbowRoll
-        0.4 * math.sin(w * 0.7 * t),                # RWristYaw
-    ])
-    return np.clip(q, LOWS, HIGHS)
-
+from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
+from peppertrace.core.synthetic import gesture
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

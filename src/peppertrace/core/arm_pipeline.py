@@ -28,9 +28,18 @@ def report_field(report, name, default=None):
 
 
 class ArmPipeline:
-    """retarget -> filter -> safety for one stream of frames."""
+    """retarget -> filter -> safety for one stream of frames.
 
-    def __init__(self, filter_name="mean", rate_hz=15.0, filter_params=None, speed_fraction=0.5):
+    `retargeter` turns landmarks into the robot's joint vector and keeps its last result
+    (core.retargeting.PepperRetargeter by default: the one class another robot replaces).
+    """
+
+    def __init__(self, filter_name="mean", rate_hz=15.0, filter_params=None, speed_fraction=0.5,
+                 retargeter=None):
+        if retargeter is None:
+            from .retargeting import PepperRetargeter
+            retargeter = PepperRetargeter()
+        self.retargeter = retargeter
         from . import filters
         self._filters = filters
         names = list(filters.filter_names())
@@ -54,7 +63,7 @@ class ArmPipeline:
         self.filter = self._filters.SwitchableFilter(self.filter_name, self.rate_hz,
                                                      self.filter_params)
         self.safety = SafetyStage(speed_fraction=self.speed_fraction)
-        self._previous = None
+        self.retargeter.reset()
 
     def set_filter(self, name):
         """Switch filter; ValueError (listing the valid names) for an unknown one."""
@@ -63,15 +72,13 @@ class ArmPipeline:
 
     def step(self, points, t):
         """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s)."""
-        from .retargeting import landmarks_to_vector
         self.counts["frames"] += 1
         if points is None:
             return StepResult(None, None, None, None)
-        angles = landmarks_to_vector(points, self._previous)
+        angles = self.retargeter.to_vector(points)
         if angles is None:
             return StepResult(None, None, None, None)
         angles = np.asarray(angles, dtype=float)
-        self._previous = angles
         filtered = np.asarray(self.filter(angles, t), dtype=float)
         command, report = self.safety.apply(filtered, t)
         if report_field(report, "clamped"):

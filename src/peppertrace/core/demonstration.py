@@ -19,12 +19,6 @@ ROBOT, LOGGER, PLAYER, SKELETAL, RECORDER = (
     "Robot", "Data Logger", "Player", "Skeletal Model", "Demo Recorder")
 
 
-def chart_path():
-    from ..paths import statecharts_dir
-
-    return statecharts_dir() / "demonstration.yaml"
-
-
 class DemonstrationModel:
     """Holds the demonstration behaviour; transitions binds the chart's triggers to it."""
 
@@ -45,10 +39,12 @@ class DemonstrationModel:
 
     # --- wiring ---------------------------------------------------------------------------
     @classmethod
-    def start(cls, *components, path=None, **named):
-        """Load the chart, build the machine and set up every component; returns Statechart."""
+    def start(cls, *components, path, **named):
+        """Load the chart at `path`, build the machine and set up every component; returns
+        the Statechart. The caller says where the chart is (peppertrace.paths.demonstration_chart
+        in a checkout or an install), so the core never looks for files itself."""
         model = cls(*components, **named)
-        chart = load_chart(path or chart_path(), cls)
+        chart = load_chart(path, cls)
         model.chart = Statechart(chart, model, refuse=model._show_refusal)
         for part in model._components():
             part.setup(model.chart.post)

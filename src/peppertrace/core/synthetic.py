@@ -5,10 +5,13 @@ and forearms (from forward kinematics) and laying human-length segments along th
 body is turned and placed in front of a camera (optical frame: x right, y down, z forward).
 The hands carry MediaPipe's pinky and index landmarks so that the palm normal is Pepper's
 (see `peppertrace.core.retargeting` for the wrist-yaw convention).
+`gesture(t)` is a waving motion of Pepper's own arms (the GUI's sample and benchmark feed).
 """
+import math
+
 import numpy as np
 
-from .pepper import forward_kinematics_batch
+from .pepper import LOWER, UPPER, forward_kinematics_batch
 
 # Body frame (x forward, y left, z up) to camera optical frame, person facing the camera.
 BODY_TO_CAMERA = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]])
@@ -78,7 +81,7 @@ def arm_directions(q):
 
 def random_poses(n, rng=None):
     """`n` random arm poses uniformly inside the limits (collision limit included)."""
-    from .pepper import COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, LOWER, UPPER
+    from .pepper import COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW
     rng = np.random.default_rng(0) if rng is None else rng
     q = rng.uniform(LOWER, UPPER, (n, 10))
     # Redraw the elbow roll where the collision limit forbids it (no pile-up on its edge).
@@ -87,3 +90,21 @@ def random_poses(n, rng=None):
     bad = (q[:, 7] >= COLLISION_ELBOW_YAW) & (q[:, 8] > COLLISION_ELBOW_ROLL)
     q[bad, 8] = rng.uniform(LOWER[8], COLLISION_ELBOW_ROLL, bad.sum())
     return q
+
+
+def gesture(t):
+    """Ten angles at time t (s): right hand waves above the shoulder, left arm swings."""
+    w = 2 * math.pi * 0.5
+    q = np.array([
+        0.9 + 0.5 * math.sin(w * 0.5 * t),          # LShoulderPitch: swings fore and aft
+        0.25 + 0.15 * math.sin(w * 0.5 * t + 1.0),  # LShoulderRoll
+        -1.2 + 0.3 * math.sin(w * 0.3 * t),         # LElbowYaw
+        -0.35 - 0.4 * math.sin(w * 0.5 * t),        # LElbowRoll: straight (limit) at times
+        0.0 + 0.6 * math.sin(w * 0.4 * t),          # LWristYaw
+        -0.9 + 0.1 * math.sin(w * t),               # RShoulderPitch: arm raised
+        -0.35 - 0.25 * math.sin(w * t),             # RShoulderRoll: waving out and in
+        1.5 + 0.2 * math.sin(w * t + 0.5),          # RElbowYaw
+        1.0 + 0.45 * math.sin(w * t + 1.2),         # RElbowRoll
+        0.4 * math.sin(w * 0.7 * t),                # RWristYaw
+    ])
+    return np.clip(q, LOWER, UPPER)

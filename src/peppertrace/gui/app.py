@@ -1,8 +1,8 @@
-"""Builds and runs the demonstration GUI inside an already initialised rospy node."""
+"""Builds and runs the demonstration GUI inside an already initialised rospy node
+(the ROS side is the window's bridge, gui/ros_bridge.py)."""
 import signal
 import sys
 
-import rospy
 from PyQt5.QtCore import QMetaObject, Qt, QTimer
 from PyQt5.QtWidgets import QApplication
 
@@ -46,8 +46,8 @@ def run(config, unit_test=False, step_s=1.0):
     app.setApplicationName("PepperTrace")
     window = create_window(config)
     window.show()
-    rospy.loginfo("Sub to: %s", config["gui_system_logs_topic"])
-    rospy.loginfo("Performing Unit Test: %s", unit_test)
+    window.bridge.loginfo(f"Sub to: {config['gui_system_logs_topic']}")
+    window.bridge.loginfo(f"Performing Unit Test: {unit_test}")
     result = {"code": 0}
 
     def quit_app(*_):
@@ -56,7 +56,7 @@ def run(config, unit_test=False, step_s=1.0):
 
     signal.signal(signal.SIGINT, quit_app)
     signal.signal(signal.SIGTERM, quit_app)
-    rospy.on_shutdown(quit_app)
+    window.bridge.on_shutdown(quit_app)
     # Python runs signal handlers only between byte codes: wake it up now and then.
     wake = QTimer()
     wake.timeout.connect(lambda: None)

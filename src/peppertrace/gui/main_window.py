@@ -5,18 +5,12 @@ import time
 import numpy as np
 from PyQt5.QtCore import Qt, QTimer
 from PyQt5.QtGui import QKeySequence
-from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QFileDialog, QGridLayout, QGroupBox,
-                             QHBoxLayout, QLabel, QLineEdit, QMainWindow, QPushButton,
-                             QRadioButton, QScrollArea, QShortcut, QSplitter, QVBoxLayout,
-                             QWidget)
+from PyQt5.QtWidgets import (QFileDialog, QMainWindow, QScrollArea, QShortcut, QSplitter,
+                             QVBoxLayout, QWidget)
 
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.io.inputs.keyboard import KeyBindings
-from peppertrace.gui import model
-from peppertrace.gui.recordings import DemoLibrary
-from peppertrace.gui.plots import JointPlots
-from peppertrace.gui.stick_figure import StickFigure, figure_positions
-from peppertrace.gui.widgets import FeedView, LogView, StatusLight
+from peppertrace.gui import model, panels
+from peppertrace.gui.stick_figure import figure_positions
 
 STYLE = """
 QMainWindow, QWidget { background: #202124; color: #e0e0e0; }
@@ -73,156 +67,13 @@ class MainWindow(QMainWindow):
         self.timer.start()
 
     # ------------------------------------------------------------------ building
-    def _button(self, text, key, description, command=None, extra=None):
-        button = QPushButton(self)
-        shortcut = self.shortcuts.get(key, "")
-        button.setText(f"{text}  ({shortcut})" if shortcut else text)
-        if shortcut:
-            seq = QKeySequence(shortcut)
-            if seq.isEmpty():
-                self._pending_logs.append(
-                    f"[WARN] [GUI] shortcut '{shortcut}' for {key} is not a key sequence Qt "
-                    "knows: fix button_shortcuts in the config")
-            button.setShortcut(seq)
-        button.setObjectName(key)
-        button.setProperty("description", description)
-        if command is not None:
-            self._gated.append((button, command, description, extra))
-        else:
-            button.setToolTip(self._tip(description, button))
-        return button
-
-    def _tip(self, text, widget):
-        shortcut = widget.shortcut().toString() if hasattr(widget, "shortcut") else ""
-        return f"{text}  [{shortcut}]" if shortcut else text
-
     def _build(self):
-        c = self.config
         controls = QWidget()
         col = QVBoxLayout(controls)
         col.setContentsMargins(4, 4, 4, 4)
-
-        robot = QGroupBox("Robot")
-        grid = QGridLayout(robot)
-        self.ip_edit = QLineEdit(c["robot_ip"])
-        self.ip_edit.setToolTip("Pepper's IP address")
-        self.port_edit = QLineEdit(str(c["robot_port"]))
-        self.port_edit.setToolTip("NAOqi port (9559 by default)")
-        self.port_edit.setMaximumWidth(70)
-        self.connect_button = self._button("CONNECT", "connect",
-                                           "Connect to the robot and enable its controllers",
-                                           "CONNECT")
-        self.disconnect_button = self._button("DISCONNECT", "disconnect",
-                                              "Stop the controllers and disconnect",
-                                              "DISCONNECT")
-        self.connect_button.clicked.connect(self.on_connect)
-        self.disconnect_button.clicked.connect(lambda: self.send("DISCONNECT"))
-        grid.addWidget(QLabel("IP"), 0, 0)
-        grid.addWidget(self.ip_edit, 0, 1)
-        grid.addWidget(QLabel("Port"), 0, 2)
-        grid.addWidget(self.port_edit, 0, 3)
-        grid.addWidget(self.connect_button, 1, 0, 1, 2)
-        grid.addWidget(self.disconnect_button, 1, 2, 1, 2)
-        col.addWidget(robot)
-
-        demo = QGroupBox("Demonstrate")
-        row = QHBoxLayout(demo)
-        self.start_demonstrate_button = self._button(
-            "START", "start_demonstrate", "Start imitating the person in front of the camera",
-            "START_DEMONSTRATE")
-        self.stop_demonstrate_button = self._button(
-            "STOP", "stop_demonstrate", "Stop imitating", "STOP_DEMONSTRATE")
-        self.start_demonstrate_button.clicked.connect(lambda: self.send("START_DEMONSTRATE"))
-        self.stop_demonstrate_button.clicked.connect(lambda: self.send("STOP_DEMONSTRATE"))
-        row.addWidget(self.start_demonstrate_button)
-        row.addWidget(self.stop_demonstrate_button)
-        col.addWidget(demo)
-
-        record = QGroupBox("Record")
-        grid = QGridLayout(record)
-        self.kind_boxes = {}
-        for i, kind in enumerate(c["record_kinds"]):
-            box = QCheckBox(kind.replace("_", " "))
-            box.setObjectName(kind)
-            box.setChecked(kind in c["record_default"])
-            box.clicked.connect(self.on_kinds_changed)
-            self.kind_boxes[kind] = box
-            self._gated.append((box, "RECORD", f"Record {kind} with the next demo", None))
-            grid.addWidget(box, i // 2, i % 2)
-        n = (len(c["record_kinds"]) + 1) // 2
-        self.name_edit = QLineEdit()
-        self.name_edit.setPlaceholderText("demo name (empty: automatic)")
-        self.name_edit.setToolTip("Name of the next recording; letters, digits, '-' and '_'")
-        grid.addWidget(self.name_edit, n, 0, 1, 2)
-        self.start_record_button = self._button(
-            "START", "start_record", "Record the demonstration (Demonstrate must be on)",
-            "START_RECORD")
-        self.stop_record_button = self._button("STOP", "stop_record", "Stop recording",
-                                               "STOP_RECORD")
-        self.start_record_button.clicked.connect(self.on_start_record)
-        self.stop_record_button.clicked.connect(lambda: self.send("STOP_RECORD"))
-        grid.addWidget(self.start_record_button, n + 1, 0)
-        grid.addWidget(self.stop_record_button, n + 1, 1)
-        col.addWidget(record)
-
-        replay = QGroupBox("Replay")
-        grid = QGridLayout(replay)
-        self.path_edit = QLineEdit()
-        self.path_edit.setPlaceholderText(".bag path or demo name")
-        self.path_edit.setToolTip("A recording to replay: a .bag path or a demo's name")
-        self.browse_button = self._button("BROWSE", "browse",
-                                          f"Choose a .bag file in {c['data_dir']}")
-        self.browse_button.clicked.connect(self.browse)
-        self.start_replay_button = self._button("START", "start_replay",
-                                                "Replay the recording on the robot",
-                                                "START_REPLAY")
-        self.stop_replay_button = self._button("STOP", "stop_replay", "Stop the replay",
-                                               "STOP_REPLAY")
-        self.start_replay_button.clicked.connect(self.on_start_replay)
-        self.stop_replay_button.clicked.connect(lambda: self.send("STOP_REPLAY"))
-        grid.addWidget(self.path_edit, 0, 0)
-        grid.addWidget(self.browse_button, 0, 1)
-        grid.addWidget(self.start_replay_button, 1, 0)
-        grid.addWidget(self.stop_replay_button, 1, 1)
-        col.addWidget(replay)
-
-        filters = QGroupBox("Filter")
-        grid = QGridLayout(filters)
-        self.filter_group = QButtonGroup(self)
-        self.filter_buttons = {}
-        for i, name in enumerate(model.filter_names()):
-            radio = QRadioButton(name.replace("_", " "))
-            shortcut = self.shortcuts.get(f"filter_{i + 1}", "")
-            if shortcut:
-                # setText() resets a button's shortcut to the text's mnemonic: text first.
-                radio.setText(f"{radio.text()}  ({shortcut})")
-                radio.setShortcut(QKeySequence(shortcut))
-            radio.setObjectName(f"filter_{name}")
-            radio.setChecked(name == c["default_filter"])
-            radio.clicked.connect(lambda _=False, n=name: self.send(model.filter_command(n)))
-            self.filter_group.addButton(radio)
-            self.filter_buttons[name] = radio
-            self._gated.append((radio, "FILTER", f"Smooth the angles with the {name} filter",
-                                None))
-            grid.addWidget(radio, i // 2, i % 2)
-        col.addWidget(filters)
-
-        status = QGroupBox("Status")
-        grid = QGridLayout(status)
-        self.lights = {}
-        for i, (key, label) in enumerate(model.LIGHT_LABELS.items()):
-            light = StatusLight(label)
-            self.lights[key] = light
-            grid.addWidget(light, i // 2, i % 2)
-        col.addWidget(status)
-
-        self.key_bindings = KeyBindings(self.config["key_bindings"])
-        keys = ", ".join(f"{k}: {c.lower().replace('_', ' ')}"
-                         for k, c in self.key_bindings.as_dict().items())
-        self.keys_label = QLabel(f"Keys (as in the recorder's terminal): {keys}")
-        self.keys_label.setWordWrap(True)
-        self.keys_label.setStyleSheet("color: #8a8a8a; font-size: 8pt;")
-        col.addWidget(self.keys_label)
+        for box in (panels.robot_box, panels.demonstrate_box, panels.record_box,
+                    panels.replay_box, panels.filter_box, panels.status_box, panels.keys_label):
+            col.addWidget(box(self))
         col.addStretch(1)
         scroll = QScrollArea()
         scroll.setWidget(controls)
@@ -232,57 +83,8 @@ class MainWindow(QMainWindow):
         left_w = (controls.minimumSizeHint().width()
                   + scroll.verticalScrollBar().sizeHint().width() + 6)
         scroll.setMinimumWidth(left_w)
-
-        # Middle: camera feed, stick figure, log box.
-        self.feed = FeedView()
-        self.stick = StickFigure()
-        logs = QWidget()
-        lay = QVBoxLayout(logs)
-        lay.setContentsMargins(0, 0, 0, 0)
-        head = QHBoxLayout()
-        head.addWidget(QLabel("System logs"))
-        head.addStretch(1)
-        self.clear_button = self._button("CLEAR", "clear_log", "Empty the log box")
-        self.clear_button.clicked.connect(self.clear_log)
-        head.addWidget(self.clear_button)
-        self.log_view = LogView(self.config["log_max_lines"])
-        lay.addLayout(head)
-        lay.addWidget(self.log_view)
-        middle = QSplitter(Qt.Vertical)
-        for w, stretch in ((self.feed, 5), (self.stick, 3), (logs, 4)):
-            middle.addWidget(w)
-            middle.setStretchFactor(middle.count() - 1, stretch)
-
-        # Right: live plots over the demo library.
-        self.plots = JointPlots(self.config["plot_window_s"], self.config["limit_margin_rad"])
-        self.library = DemoLibrary()
-        self.library.setObjectName("library")
-        lib = self.library
-        for button, key, text, command in (
-                (lib.refresh_button, "list_demos", "Ask the recorder for the demos",
-                 "LIST_DEMOS"),
-                (lib.replay_button, "replay_demo", "Replay the selected recording",
-                 "START_REPLAY"),
-                (lib.rename_button, "rename_demo", "Rename the selected recording's demo",
-                 "RENAME_DEMO"),
-                (lib.delete_button, "delete_demo",
-                 "Delete the selected recording's demo (asks first)", "DELETE_DEMO")):
-            shortcut = self.shortcuts.get(key, "")
-            if shortcut:
-                button.setText(f"{button.text()}  ({shortcut})")
-                button.setShortcut(QKeySequence(shortcut))
-            button.setObjectName(key)
-            extra = None if command == "LIST_DEMOS" else self._need_selection
-            self._gated.append((button, command, text, extra))
-        library_box = QGroupBox("Demo library")
-        QVBoxLayout(library_box).addWidget(self.library)
-        right = QSplitter(Qt.Vertical)
-        right.addWidget(self.plots)
-        right.addWidget(library_box)
-        right.setStretchFactor(0, 3)
-        right.setStretchFactor(1, 1)
-        h = self.height()
-        right.setSizes([int(h * 0.72), int(h * 0.28)])
+        middle = panels.middle_column(self)
+        right = panels.right_column(self)
 
         main = QSplitter(Qt.Horizontal)
         main.addWidget(scroll)
@@ -340,7 +142,7 @@ class MainWindow(QMainWindow):
             if reason is None and extra is not None:
                 reason = extra()
             widget.setEnabled(reason is None)
-            widget.setToolTip(self._tip(text if reason is None else reason, widget))
+            widget.setToolTip(panels.tip(text if reason is None else reason, widget))
         colours = self.state.lights()
         for key, light in self.lights.items():
             colour = colours.get(key, model.UNKNOWN)

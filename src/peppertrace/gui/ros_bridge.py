@@ -108,6 +108,22 @@ class RosBridge(Bridge):
             self.publisher.publish(String(data=command))
         return True
 
+    def loginfo(self, text):
+        rospy.loginfo(text)
+
+    def logerr(self, text):
+        rospy.logerr(text)
+
+    def on_shutdown(self, callback):
+        rospy.on_shutdown(callback)
+
+    def listen_commands(self, callback):
+        """Every /gui/commands string, from this window or another sender, in a ROS thread
+        (callers re-emit it as a queued signal)."""
+        sub = rospy.Subscriber(self.config["gui_commands_topic"], String,
+                               lambda m: callback(m.data), queue_size=50)
+        return sub.unregister
+
     def has_subscribers(self):
         """True once someone (the recorder) listens to our commands."""
         with self._lock:

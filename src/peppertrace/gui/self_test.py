@@ -3,10 +3,8 @@
 Presses every button in the spec's order, one a step, opens the file dialog and clears the
 log box, then checks that each expected command came back over /gui/commands.
 """
-import rospy
 from PyQt5.QtCore import QObject, QTimer, pyqtSignal
 from PyQt5.QtWidgets import QApplication
-from std_msgs.msg import String
 
 from peppertrace.gui import model
 
@@ -30,8 +28,7 @@ class SelfTest(QObject):
         self.dialog_seen = False
         self.failures = []
         self._heard.connect(self.received.append)
-        self._sub = rospy.Subscriber(window.config["gui_commands_topic"], String,
-                                     lambda m: self._heard.emit(m.data), queue_size=50)
+        self._stop_listening = window.bridge.listen_commands(self._heard.emit)
         w = window
         # The recorder is not needed: the buttons are enabled locally for the test.
         w.ignore_state = True
@@ -53,7 +50,7 @@ class SelfTest(QObject):
         ]
 
     def start(self):
-        rospy.loginfo("Running unit tests...")
+        self.window.bridge.loginfo("Running unit tests...")
         QTimer.singleShot(self.step_ms, self._next)
 
     def _next(self):
@@ -61,7 +58,7 @@ class SelfTest(QObject):
             QTimer.singleShot(self.step_ms, self._finish)
             return
         name, button, expected = self.steps.pop(0)
-        rospy.loginfo("Testing %s button...", name)
+        self.window.bridge.loginfo(f"Testing {name} button...")
         self.expected += expected
         if name == "BROWSE":
             # The dialog is modal: close it from a timer once it is up.
@@ -77,11 +74,12 @@ class SelfTest(QObject):
         dialog = QApplication.activeModalWidget()
         if dialog is not None:
             self.dialog_seen = True
-            rospy.loginfo("File dialog opened in %s; closing it", self.window.config["data_dir"])
+            self.window.bridge.loginfo(f"File dialog opened in {self.window.config['data_dir']}; "
+                                      "closing it")
             dialog.reject()
 
     def _finish(self):
-        self._sub.unregister()
+        self._stop_listening()
         missing = [c for c in self.expected if c not in self.received]
         if missing:
             self.failures.append(f"not seen on {self.window.config['gui_commands_topic']}: "
@@ -89,7 +87,7 @@ class SelfTest(QObject):
         if not self.dialog_seen:
             self.failures.append("the file dialog did not open")
         for failure in self.failures:
-            rospy.logerr("Unit test failed: %s", failure)
+            self.window.bridge.logerr(f"Unit test failed: {failure}")
         if not self.failures:
-            rospy.loginfo("All tests completed.")
+            self.window.bridge.loginfo("All tests completed.")
         self.finished.emit(not self.failures)

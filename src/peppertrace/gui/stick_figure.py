@@ -4,14 +4,11 @@ from PyQt5.QtCore import QPointF, QRectF, QSize, Qt
 from PyQt5.QtGui import QColor, QPainter, QPen
 from PyQt5.QtWidgets import QSizePolicy, QWidget
 
+from peppertrace.core.figure import (ARM_POINTS, HEAD_CENTRE, HEAD_RADIUS, HIP, NECK, finite_point,
+                                     view_coordinates)
 from peppertrace.core.pepper import forward_kinematics
 
-CHAIN = ("Shoulder", "Elbow", "Wrist", "Hand")
 ARM_COLOURS = {"L": QColor("#36c5f0"), "R": QColor("#ff9f1c")}
-# Body outline in the torso frame (x forward, y left, z up), metres; Pepper-like proportions.
-_NECK = np.array([0.0, 0.0, 0.12])
-_HEAD = np.array([0.0, 0.0, 0.24])
-_HIP = np.array([0.0, 0.0, -0.32])
 _VIEW_HALF = 0.48  # metres shown either side of the torso origin
 
 
@@ -47,8 +44,9 @@ class StickFigure(QWidget):
         p.setRenderHint(QPainter.Antialiasing)
         p.fillRect(self.rect(), QColor("#101010"))
         w, h = self.width(), self.height()
-        panes = (("front", QRectF(0, 0, w / 2, h), lambda v: (v[1], v[2])),
-                 ("side (from its right)", QRectF(w / 2, 0, w / 2, h), lambda v: (v[0], v[2])))
+        panes = (("front", QRectF(0, 0, w / 2, h), lambda v: view_coordinates("front", v)),
+                 ("side (from its right)", QRectF(w / 2, 0, w / 2, h),
+                  lambda v: view_coordinates("side", v)))
         for title, rect, project in panes:
             p.setPen(QColor("#8a8a8a"))
             p.drawText(rect.adjusted(6, 4, -4, -4), Qt.AlignTop | Qt.AlignLeft, title)
@@ -67,18 +65,17 @@ class StickFigure(QWidget):
 
         def pt(v):
             a, b = project(v)
-            # Front view: the robot faces the viewer, so its left (+y) is on screen right.
             return QPointF(cx + a * scale, cy - b * scale)
 
         body = QPen(QColor("#bbbbbb"), max(2.0, scale * 0.012))
         p.setPen(body)
         left, right = self.positions.get("LShoulder"), self.positions.get("RShoulder")
-        p.drawLine(pt(_HIP), pt(_NECK))
+        p.drawLine(pt(HIP), pt(NECK))
         if left is not None and right is not None:
             p.drawLine(pt(left), pt(right))
         p.setBrush(Qt.NoBrush)
-        r = 0.07 * scale
-        p.drawEllipse(pt(_HEAD), r, r)
+        r = HEAD_RADIUS * scale
+        p.drawEllipse(pt(HEAD_CENTRE), r, r)
         # Seen from its right, the left arm is behind: draw it first and dimmer.
         for arm in ("L", "R"):
             colour = QColor(ARM_COLOURS[arm])
@@ -86,8 +83,8 @@ class StickFigure(QWidget):
                 colour.setAlpha(120)
             pen = QPen(colour, max(3.0, scale * 0.02), Qt.SolidLine, Qt.RoundCap)
             p.setPen(pen)
-            pts = [self.positions.get(arm + j) for j in CHAIN]
-            pts = [pt(v) for v in pts if v is not None and np.all(np.isfinite(v))]
+            pts = [finite_point(self.positions.get(arm + j)) for j in ARM_POINTS]
+            pts = [pt(v) for v in pts if v is not None]
             for a, b in zip(pts, pts[1:]):
                 p.drawLine(a, b)
             p.setBrush(colour)

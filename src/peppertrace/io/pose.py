@@ -19,6 +19,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from peppertrace.core.landmarks import REQUIRED_LANDMARKS
+
 MODEL_COMPLEXITY = {"lite": 0, "full": 1, "heavy": 2}
 _MODEL_FILES = {"lite": "pose_landmark_lite.tflite", "full": "pose_landmark_full.tflite",
                 "heavy": "pose_landmark_heavy.tflite"}
@@ -246,8 +248,6 @@ def _connections():
 
 
 _CONNECTIONS = None
-# Landmarks the arm retargeting needs: shoulders, elbows, wrists, hips.
-ARM_LANDMARKS = (11, 12, 13, 14, 15, 16, 23, 24)
 
 
 def draw_skeleton(bgr, result, min_visibility=0.5, tracked=True, text=None, copy=True):
@@ -270,7 +270,7 @@ def draw_skeleton(bgr, result, min_visibility=0.5, tracked=True, text=None, copy
                 cv2.line(out, _pt(pts[a]), _pt(pts[b]), line, 2 * scale, cv2.LINE_AA)
         for i, p in enumerate(pts):
             if vis[i] and np.all(np.isfinite(p)):
-                colour = (0, 0, 255) if i in ARM_LANDMARKS else (255, 200, 0)
+                colour = (0, 0, 255) if i in REQUIRED_LANDMARKS else (255, 200, 0)
                 cv2.circle(out, _pt(p), 3 * scale, colour, -1, cv2.LINE_AA)
     if text:
         cv2.putText(out, text, (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (0, 255, 255), 2,

@@ -11,7 +11,8 @@ import numpy as np
 
 from peppertrace.core.arm_pipeline import ArmPipeline
 from peppertrace.core.depth import depth_problem, lift_landmarks
-from peppertrace.io.pose import ARM_LANDMARKS, PoseEstimator
+from peppertrace.core.landmarks import REQUIRED_LANDMARKS
+from peppertrace.io.pose import PoseEstimator
 
 FrameResult = namedtuple("FrameResult", "pose points mode step problem")
 FrameResult.__doc__ = """pose: PoseResult or None (nobody); points: (33, 3) or None; mode:
@@ -93,7 +94,7 @@ class SkeletalPipeline:
                                         depth_scale, self.cfg["depth_window"],
                                         self.cfg["min_depth_m"], self.cfg["max_depth_m"],
                                         self.cfg["min_visibility"])
-                if not np.any(np.isfinite(points[list(ARM_LANDMARKS), 2])):
+                if not np.any(np.isfinite(points[list(REQUIRED_LANDMARKS), 2])):
                     # Only then is the whole-image check worth its time.
                     problem = depth_problem(depth, bgr.shape)
         step = arms.step(points, t)

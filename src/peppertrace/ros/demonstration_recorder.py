@@ -13,6 +13,7 @@ from peppertrace.core import commands, recorder_config
 from peppertrace.core.config import ConfigError
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.interfaces import InterfaceError
+from peppertrace.paths import demonstration_chart
 
 RECORDER = "Demo Recorder"
 
@@ -46,7 +47,8 @@ class DemonstrationRecorder:
                                                frame_timeout_s=cfg["frame_timeout_s"])
         self.library = RosDemoLibrary(dl["data_dir"])
         self.chart = DemonstrationModel.start(self.robot, self.logger, self.player,
-                                              self.skeletal, self.display, library=self.library)
+                                              self.skeletal, self.display, library=self.library,
+                                              path=demonstration_chart())
         self.inputs = make_input_handlers(
             {k: v for k, v in cfg["inputs"].items() if v is not None}, self.command, show)
         self._sub = rospy.Subscriber(cfg["gui_commands_topic"], String,

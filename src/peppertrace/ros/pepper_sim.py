@@ -14,7 +14,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
 from peppertrace.core.sim_controller import SimController, TrajectoryRejected
-from peppertrace.core import stick_figure
+from peppertrace.io import stick_figure
 from peppertrace.ros.images import bgr_message
 
 REPORT_MIN_INTERVAL_S = 0.2

@@ -260,7 +260,7 @@ def contact_sheet(path, recording, moments=8, height=320):
     """`moments` camera frames with the skeleton overlay beside Pepper's commanded pose."""
     import cv2
     from cv_bridge import CvBridge
-    from peppertrace.core.stick_figure import render_angles
+    from peppertrace.io.stick_figure import render_angles
 
     feed, angles = recording["feed"], recording["angles"]
     if not feed or not angles:

@@ -8,7 +8,7 @@
 - the joint angles: the benchmark's waving gesture, measured 0.15 s behind the commands.
 
 `OfflineBridge` is the window's bridge without a master (same signals and buffers), so
-`python -m peppertrace.gui.screenshot` needs no roscore.
+`python -m peppertrace.apps.screenshot` needs no roscore.
 """
 import json
 import os
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from peppertrace.bench.gui_feed import gesture
+from peppertrace.core.synthetic import gesture
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.gui.bridge import Bridge
 
@@ -38,6 +38,7 @@ def chart_session(steps=SESSION, camera="ok", earlier_recordings=2):
     `earlier_recordings` numbers the new recording after those (as write_demo_bags has).
     """
     from peppertrace.core.demonstration import DemonstrationModel
+    from peppertrace.paths import demonstration_chart
     from peppertrace.core.memory import (MemoryDisplay, MemoryLibrary, MemoryLogger,
                                          MemoryPlayer, MemoryRobot, MemorySkeletalModel)
 
@@ -46,7 +47,8 @@ def chart_session(steps=SESSION, camera="ok", earlier_recordings=2):
     logger.recordings = [[f"earlier_{k}.bag"] for k in range(earlier_recordings)]
     chart = DemonstrationModel.start(MemoryRobot(), logger, MemoryPlayer(),
                                      MemorySkeletalModel(), display,
-                                     library=MemoryLibrary({"wave_hello": [], "point_left": []}))
+                                     library=MemoryLibrary({"wave_hello": [], "point_left": []}),
+                                     path=demonstration_chart())
     for trigger, kwargs in steps:
         chart.fire(trigger, **kwargs)
         chart.drain()
@@ -138,6 +140,7 @@ class OfflineBridge(Bridge):
         if self.closed:
             return False
         self.sent.append(command)
+        self._notify_listeners(command)
         return True
 
     def has_subscribers(self):

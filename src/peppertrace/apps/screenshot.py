@@ -1,7 +1,7 @@
-"""`python -m peppertrace.gui.screenshot OUT.png`: the window with sample data, as a PNG.
+"""`python -m peppertrace.apps.screenshot OUT.png`: the window with sample data, as a PNG.
 
 `make docs` runs it to refresh docs/gui.png. No master is needed: the real window is given
-an OfflineBridge and fed what the real parts make (see peppertrace.gui.sample). Qt runs
+an OfflineBridge and fed what the real parts make (see peppertrace.apps.gui_sample). Qt runs
 offscreen unless QT_QPA_PLATFORM says otherwise.
 """
 import argparse
@@ -19,7 +19,7 @@ def render(out, size=WINDOW_SIZE, photo=None):
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     from PyQt5.QtWidgets import QApplication
 
-    from peppertrace.gui import sample
+    from peppertrace.apps import gui_sample as sample
     from peppertrace.gui.config import check
     from peppertrace.gui.main_window import MainWindow
 

@@ -1,5 +1,7 @@
 """A stick figure of Pepper's arms, front and side view, drawn with OpenCV (BGR image).
 
+The body's proportions are peppertrace.core.figure's, shared with the GUI's widget.
+
 `draw_stick_figure` takes the points of the forward kinematics (torso frame: x forward,
 y left, z up, metres) so that it can be checked with points made by hand;
 `render_angles` runs the forward kinematics first.
@@ -9,39 +11,23 @@ import math
 import cv2
 import numpy as np
 
-ARM_POINTS = ("Shoulder", "Elbow", "Wrist", "Hand")
+from peppertrace.core.figure import (ARM_POINTS, HALF_WIDTH, HEAD_CENTRE, HEAD_RADIUS, HIP, NECK,
+                                     Z_BOTTOM, Z_TOP, finite_point, view_coordinates)
+
 # BGR: the left arm blue, the right arm orange, so a mirrored figure is seen at once.
 COLOURS = {"L": (220, 120, 30), "R": (30, 140, 240)}
 BODY = (170, 170, 170)
 TEXT = (235, 235, 235)
 BACKGROUND = (40, 40, 40)
-# The drawn box in the torso frame (m): a fully raised arm reaches about 0.5 m above the torso.
-HALF_WIDTH = 0.55
-Z_TOP, Z_BOTTOM = 0.65, -0.45
-# Pepper's head and neck above the torso origin, and its hip, drawn for orientation only.
-NECK = (0.0, 0.0, 0.17)
-HEAD_CENTRE = (0.0, 0.0, 0.28)
-HEAD_RADIUS = 0.09
-HIP = (0.0, 0.0, -0.30)
-
-
-def _finite(p):
-    try:
-        a = np.asarray(p, dtype=float).reshape(3)
-    except (TypeError, ValueError):
-        return None
-    return a if np.isfinite(a).all() else None
 
 
 def _projector(view, origin_x, width, height):
     scale = min(width / (2 * HALF_WIDTH), height / (Z_TOP - Z_BOTTOM))
 
     def project(p):
-        # Front view: the robot faces the viewer, so its left (+y) is on the image's right.
-        # Side view: seen from the robot's right, so forward (+x) is on the image's right.
-        horizontal = p[1] if view == "front" else p[0]
+        horizontal, up = view_coordinates(view, p)
         u = origin_x + width / 2 + horizontal * scale
-        v = (Z_TOP - p[2]) * scale
+        v = (Z_TOP - up) * scale
         return int(round(u)), int(round(v))
 
     return project, scale
@@ -59,7 +45,7 @@ def draw_stick_figure(positions, width=480, height=240, title=None):
     img = np.full((height, width, 3), BACKGROUND, np.uint8)
     half = width // 2
     cv2.line(img, (half, 0), (half, height - 1), (90, 90, 90), 1)
-    points = {k: _finite(v) for k, v in dict(positions or {}).items()}
+    points = {k: finite_point(v) for k, v in dict(positions or {}).items()}
     thick = max(2, height // 80)
     for i, view in enumerate(("front", "side")):
         project, scale = _projector(view, i * half, half, height)
