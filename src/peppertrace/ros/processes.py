@@ -10,7 +10,7 @@ import subprocess
 import time
 
 
-def tail(path, lines=3):
+def log_tail(path, lines=3):
     """The last `lines` non-empty lines of a log file, joined by ' | ' ('' when unreadable)."""
     try:
         with open(path, errors="replace") as f:

@@ -20,7 +20,7 @@ import rospy
 from peppertrace.core.addresses import SIM_ADDRESS, validate_robot_address
 from peppertrace.core.interfaces import InterfaceError, RobotHandler
 from peppertrace.core.robot_config import fill_placeholders, robot_config
-from peppertrace.ros.processes import descendants, stop_process, tail
+from peppertrace.ros.processes import descendants, log_tail, stop_process
 
 
 class LaunchedRobotHandler(RobotHandler):
@@ -174,7 +174,7 @@ class LaunchedRobotHandler(RobotHandler):
         self.post("connection_failed", reason=reason + self._log_excerpt())
 
     def _log_excerpt(self):
-        tail = tail(self.log_path) if self.log_path else ""
+        tail = log_tail(self.log_path) if self.log_path else ""
         return f" (log {self.log_path}: {tail})" if tail else ""
 
     def disconnect(self):
