@@ -57,10 +57,6 @@ FORBIDDEN = {
     "gui": ROS,
 }
 EXTERNAL_SEAMS = {"peppertrace.gui.ros_bridge"}   # gui's only module that imports rospy
-# Modules still above MAX_LINES, each with the stage of issue 12 that splits it. Empty when
-# the reshaping is done; test/unit/test_layers.py shows what is left.
-OVERSIZE_UNTIL_SPLIT = {"peppertrace/ros/skeletal_model.py": "split into core/camera_session.py, "
-                                                            "ros/images.py, ros/messages.py"}
 
 
 def module_name(path, src):
@@ -128,7 +124,7 @@ def check(src):
         module = module_name(path, src)
         layer = layer_of(module)
         n = len(path.read_text(encoding="utf-8").splitlines())
-        if n > MAX_LINES and path.relative_to(src).as_posix() not in OVERSIZE_UNTIL_SPLIT:
+        if n > MAX_LINES:
             problems.append(f"{rel}: {n} lines, more than {MAX_LINES}: split it by job")
         if layer == "top" and path.parent != root:
             problems.append(f"{rel}: folder {path.parent.name}/ is no layer: add it to "

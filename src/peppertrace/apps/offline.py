@@ -7,7 +7,9 @@ or an image folder, frame by frame (none dropped), and writes into DIR:
   seconds from the first frame; untracked frames hold the last tracked angles (empty before
   the first one);
 - trajectory.bag: the two arm controller topics and the joint angles topic, one message each
-  per tracked frame, stamped at the frame's time (start of the run + t), for replay;
+  per tracked frame, stamped at the frame's time (start of the run + t), for replay: the
+  messages the node would send for these frames (ros/messages.py builds both, with the
+  node's speed-aware time_from_start);
 - angles.png: the ten joints over time against Pepper's limits (shaded), untracked gaps
   left blank;
 - summary.json: frames, tracked_frames, fps (processing speed), mode (depth or world),
@@ -25,10 +27,10 @@ from pathlib import Path
 import numpy as np
 
 from peppertrace.core import skeletal_config
+from peppertrace.core.camera_session import FrameStats, resolve_intrinsics
 from peppertrace.core.config import ConfigError, check_config
-from peppertrace.core.depth import intrinsics_from_matrix, scale_intrinsics
+from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.io.angle_plot import plot_joint_angles
-from peppertrace.core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
@@ -131,18 +133,17 @@ def process(input_path, out_dir, filter_name=None, model=None, config=None, max_
     mode = "depth" if source.has_depth else "world"
     problems = set()
     with source:
-        bag = _BagWriter(out / "trajectory.bag", cfg, base)
+        bag = BagWriter(out / "trajectory.bag", cfg, base)
         try:
             for n, frame in enumerate(source, 1):
                 intr = None
                 if frame.depth is not None:
-                    intr = frame.intrinsics or _config_intrinsics(cfg, frame.bgr.shape)
+                    intr = frame_intrinsics(cfg, frame)
                 res = pipeline.process(frame.bgr, frame.t, frame.depth, frame.depth_scale, intr)
                 if res.problem:
                     problems.add(res.problem)
                 rows.append((frame.t, res.command))
-                if res.command is not None:
-                    bag.write(frame.t, res.command, 1.0 / source.fps)
+                bag.frame(frame.t, res.command)
                 bar.update(n)
         except SourceError as exc:
             raise OfflineError(str(exc)) from exc
@@ -168,11 +169,11 @@ def process(input_path, out_dir, filter_name=None, model=None, config=None, max_
     return summary
 
 
-def _config_intrinsics(cfg, shape):
-    base = intrinsics_from_matrix(cfg["camera_intrinsics"])
-    size = (cfg["image_width"], cfg["image_height"])
-    return base if size == (shape[1], shape[0]) else scale_intrinsics(base, size,
-                                                                       (shape[1], shape[0]))
+def frame_intrinsics(cfg, frame):
+    """The recording's own intrinsics, else the config's for the frame's size (as the node)."""
+    h, w = frame.bgr.shape[:2]
+    return resolve_intrinsics(w, h, cfg["camera_intrinsics"],
+                              (cfg["image_width"], cfg["image_height"]), frame.intrinsics)[0]
 
 
 def _write_csv(path, rows):
@@ -194,35 +195,32 @@ def _write_plot(path, rows, title):
                                   f"limits, gaps: no person tracked)")
 
 
-class _BagWriter:
-    """The node's three output topics into a rosbag, one message each per tracked frame."""
+class BagWriter:
+    """The node's three output topics into a rosbag, one message each per tracked frame.
+
+    Every frame's time goes into the frame rate, as the camera's stamps do in the node, and
+    the messages are the node's own (ros/messages.py): the same time_from_start rule.
+    """
 
     def __init__(self, path, cfg, base):
         import rosbag
         import rospy
-        from sensor_msgs.msg import JointState
-        from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-        self.rospy, self.JointState = rospy, JointState
-        self.JointTrajectory, self.Point = JointTrajectory, JointTrajectoryPoint
-        self.cfg, self.base = cfg, base
+
+        from peppertrace.ros.messages import ArmCommandMessages
+        self.rospy = rospy
+        self.base = base
+        self.rate = FrameStats()
+        self.output = ArmCommandMessages(cfg)
         self.bag = rosbag.Bag(str(path), "w")
 
-    def write(self, t, command, period):
+    def frame(self, t, command):
+        """One frame at `t` s from the start; `command` None when untracked."""
         stamp = self.rospy.Time.from_sec(self.base + t)
-        tfs = self.rospy.Duration.from_sec(self.cfg["command_time_s"] or period)
-        for topic, names, values in ((self.cfg["left_arm_command_topic"], LEFT_ARM_JOINTS,
-                                      command[:5]),
-                                     (self.cfg["right_arm_command_topic"], RIGHT_ARM_JOINTS,
-                                      command[5:])):
-            msg = self.JointTrajectory()
-            msg.joint_names = list(names)
-            msg.points = [self.Point(positions=[float(v) for v in values], time_from_start=tfs)]
+        self.rate.stamp(stamp.to_sec())
+        if command is None:
+            return
+        for topic, msg in self.output.messages(command, stamp, self.rate.frame_rate()):
             self.bag.write(topic, msg, stamp)
-        js = self.JointState()
-        js.header.stamp = stamp
-        js.name = list(ARM_JOINTS)
-        js.position = [float(v) for v in command]
-        self.bag.write(self.cfg["joint_angles_topic"], js, stamp)
 
     def close(self):
         self.bag.close()

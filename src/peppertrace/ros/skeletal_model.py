@@ -6,6 +6,11 @@ draws and publishes the image feed at its own rate (the latest frame is shared u
 and watches for the camera going silent. Nothing is published when a needed landmark is
 missing, so Pepper's controllers hold the last command.
 
+The rules (depth or world mode, camera lost and back, stale frames, person events, counts
+and timings) are core.camera_session's; images are decoded by ros/images.py and the
+output messages built by ros/messages.py (shared with `peppertrace offline`). This class
+keeps the threads, the subscriptions and the publishing.
+
 Idle (subscribed, no inference, no output) until enabled through the std_srvs/SetBool
 service (the statechart's Demonstrating state calls it), or from start with
 ``start_enabled``. Private ROS parameters named like config keys override the file.
@@ -13,43 +18,23 @@ service (the statechart's Demonstrating state calls it), or from start with
 import json
 import threading
 import time
-from collections import deque
 from pathlib import Path
 
 import cv2
-import numpy as np
 import rospy
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, SetBoolResponse
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from trajectory_msgs.msg import JointTrajectory
 
-from ..core import commands, skeletal_config
-from ..core.config import ConfigError, check_config
-from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
-from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
-from ..core.safety import step_duration
-from .images import bgr_message, image_view
+from ..core import commands
+from ..core.camera_session import CameraWatch, DepthModeChooser, FrameStats, resolve_intrinsics
+from ..core.depth import intrinsics_from_matrix
+from .images import ImageProblem, bgr_message, color_pixels, depth_pixels
+from .messages import ArmCommandMessages
 
 COMPONENT = "Skeletal Model"
-# Colour encodings taken: channels, and how to reach an order MediaPipe or OpenCV reads
-# without a copy where there is one (rgb8 is what a RealSense publishes, MediaPipe's own).
-COLOR_ENCODINGS = {"bgr8": (3, None, "bgr"), "rgb8": (3, None, "rgb"),
-                   "bgra8": (4, cv2.COLOR_BGRA2BGR, "bgr"), "rgba8": (4, cv2.COLOR_RGBA2RGB, "rgb"),
-                   "mono8": (1, cv2.COLOR_GRAY2RGB, "rgb")}
-DEPTH_DTYPES = {"16UC1": np.uint16, "mono16": np.uint16, "32FC1": np.float32}
-TIMING_STAGES = ("transport", "wait", "convert", "inference", "rest", "publish", "frame")
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
-
-
-def load_node_config(path, overrides):
-    """The file's config with private-parameter overrides, checked as one."""
-    cfg = skeletal_config.load(path)
-    if overrides:
-        cfg = check_config({**cfg, **overrides}, skeletal_config.SCHEMA,
-                           source=f"{path} with ROS parameters {sorted(overrides)}")
-        cfg = skeletal_config.from_dict(cfg, source=str(path))
-    return cfg
 
 
 def parse_filter_command(text):
@@ -81,32 +66,24 @@ class SkeletalModelNode:
         self._feed = None
         self._feed_seq = 0
         self._feed_sent = 0
-        self._stamps = deque(maxlen=30)
-        self._last_color_wall = None
-        self._first_color_wall = None
-        self._last_depth_wall = None
-        self._colors_since_depth = 0
-        self._camera_ok = None
+        self.modes = DepthModeChooser(cfg["depth_wait_s"])
+        self.watch = CameraWatch(cfg["camera_timeout_s"], cfg["color_image_topic"])
         self._camera_lock = threading.Lock()
-        self._person = None
-        self._mode = None
-        self._reported = set()
-        self._bad_kinds = {}           # kind of bad frame -> how many (status: bad_frame_kinds)
+        self.frames = FrameStats()
+        self.stats = self.frames.counts
         self._info_intrinsics = None
         self._info_size = None
-        self.stats = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
-                      "untracked": 0, "bad_frames": 0, "stale": 0, "work_s": 0.0,
-                      "inference_s": 0.0}
-        self._latency = deque(maxlen=300)
-        self._timing = deque(maxlen=300)
-        self._done_at = deque(maxlen=30)     # monotonic end times of the latest inferences
-        self._last_command = None           # the latest command published
+        self.output = ArmCommandMessages(cfg)
         self._started = time.monotonic()
 
         c = cfg
-        self.pub_left = rospy.Publisher(c["left_arm_command_topic"], JointTrajectory, queue_size=1)
-        self.pub_right = rospy.Publisher(c["right_arm_command_topic"], JointTrajectory, queue_size=1)
-        self.pub_angles = rospy.Publisher(c["joint_angles_topic"], JointState, queue_size=10)
+        self.publishers = {
+            c["left_arm_command_topic"]: rospy.Publisher(c["left_arm_command_topic"],
+                                                         JointTrajectory, queue_size=1),
+            c["right_arm_command_topic"]: rospy.Publisher(c["right_arm_command_topic"],
+                                                          JointTrajectory, queue_size=1),
+            c["joint_angles_topic"]: rospy.Publisher(c["joint_angles_topic"], JointState,
+                                                     queue_size=10)}
         self.pub_feed = rospy.Publisher(c["skeletal_model_feed_topic"], Image, queue_size=1)
         self.pub_events = rospy.Publisher(c["events_topic"], String, queue_size=10)
         self.pub_logs = rospy.Publisher(c["system_logs_topic"], String, queue_size=20)
@@ -148,40 +125,19 @@ class SkeletalModelNode:
         self.log(level, text)
 
     def report_once(self, kind, text):
-        self.stats["bad_frames"] += 1
-        self._bad_kinds[kind] = self._bad_kinds.get(kind, 0) + 1
-        if kind not in self._reported:
-            self._reported.add(kind)
+        if self.frames.bad_frame(kind):
             self.log("WARN", f"{text} (such frames are skipped; this is reported once)")
 
     # --- callbacks: store, count, never compute ---------------------------------------------
     def _on_color(self, msg):
         now = time.monotonic()
         self.stats["received"] += 1
-        wait = self.cfg["depth_wait_s"]
-        if self._first_color_wall is None or now - self._last_color_wall > wait:
-            # A new stream (or the same camera after a gap): its depth gets depth_wait_s to
-            # arrive, as at the start; the gap itself is no sign of a plain video.
-            self._first_color_wall = now
-            self._colors_since_depth = 0
-        self._last_color_wall = now
-        stamp = msg.header.stamp.to_sec()
-        if stamp > 0:
-            self._stamps.append(stamp)
-        self._colors_since_depth += 1
-        depth_fresh = self._last_depth_wall is not None and now - self._last_depth_wall < wait
-        # A source that never sent depth is a plain video after a few frames; one whose depth
-        # stopped gets depth_wait_s to come back before the mode changes.
-        since = max(self._last_depth_wall or 0.0, self._first_color_wall)
-        no_depth_yet = (self._last_depth_wall is None
-                        or self._last_depth_wall < self._first_color_wall)
-        waited = now - since >= wait or (no_depth_yet and self._colors_since_depth > 5)
-        if not depth_fresh and waited:
+        self.frames.stamp(msg.header.stamp.to_sec())
+        if self.modes.color(now):
             self._offer(("world", msg, None, now))
 
     def _on_depth(self, msg):
-        self._last_depth_wall = time.monotonic()
-        self._colors_since_depth = 0
+        self.modes.depth(time.monotonic())
 
     def _on_pair(self, color, depth):
         self._offer(("depth", color, depth, time.monotonic()))
@@ -232,18 +188,10 @@ class SkeletalModelNode:
 
     # --- worker ------------------------------------------------------------------------------
     def processing_rate(self):
-        """Frames through the pipeline per second, over the latest ones (None while idle)."""
-        done = list(self._done_at)
-        if len(done) < 3 or not self._enabled or time.monotonic() - done[-1] > 1.0:
-            return None
-        return float((len(done) - 1) / (done[-1] - done[0])) if done[-1] > done[0] else None
+        return self.frames.processing_rate(time.monotonic(), self._enabled)
 
     def frame_rate(self):
-        if len(self._stamps) < 3:
-            return None
-        d = np.diff(np.array(self._stamps))
-        d = d[d > 0]
-        return float(1.0 / np.median(d)) if len(d) else None
+        return self.frames.frame_rate()
 
     def _work(self):
         while True:
@@ -257,7 +205,7 @@ class SkeletalModelNode:
                 new_filter, self._pending_filter = self._pending_filter, None
             if reset:
                 self.pipeline.reset(self.frame_rate() or 15.0)
-                self._person = None
+                self.watch.person = None
             if new_filter:
                 try:
                     self.pipeline.set_filter(new_filter)
@@ -270,48 +218,18 @@ class SkeletalModelNode:
                 self.report_once(f"error:{type(exc).__name__}", f"frame failed: {exc!r}")
 
     def _intrinsics(self, width, height):
-        if self._info_intrinsics is not None:
-            if self._info_size and self._info_size != (width, height) and all(self._info_size):
-                return scale_intrinsics(self._info_intrinsics, self._info_size, (width, height))
-            return self._info_intrinsics
-        base = intrinsics_from_matrix(self.cfg["camera_intrinsics"])
-        size = (self.cfg["image_width"], self.cfg["image_height"])
-        if size != (width, height):
-            if "scaled_intrinsics" not in self._reported:
-                self._reported.add("scaled_intrinsics")
-                self.log("WARN", f"frames are {width}x{height} but camera_intrinsics are for "
-                                 f"{size[0]}x{size[1]}: scaling them; publish CameraInfo or set "
-                                 f"image_width/image_height")
-            return scale_intrinsics(base, size, (width, height))
-        return base
-
-    def _to_color(self, msg):
-        """(H, W, 3) uint8 pixels and their order ("bgr" or "rgb"), or (None, None)."""
-        if msg.encoding not in COLOR_ENCODINGS:
-            self.report_once("color_encoding", f"colour image encoding {msg.encoding!r} is not "
-                                               f"supported: publish bgr8 or rgb8")
-            return None, None
-        channels, code, order = COLOR_ENCODINGS[msg.encoding]
-        img = image_view(msg, np.uint8, channels)
-        return (img if code is None else cv2.cvtColor(img, code)), order
-
-    def _to_depth(self, msg, shape):
-        scale = depth_scale_for_encoding(msg.encoding)
-        if scale is None or msg.encoding not in DEPTH_DTYPES:
-            self.report_once("depth_encoding", f"depth image encoding {msg.encoding!r} is not "
-                                               f"supported: publish 16UC1 (mm) or 32FC1 (m)")
-            return None, None
-        depth = image_view(msg, DEPTH_DTYPES[msg.encoding], 1)
-        if depth.shape[:2] != shape[:2]:
-            self.report_once("depth_size", f"depth {depth.shape[1]}x{depth.shape[0]} and colour "
-                                           f"{shape[1]}x{shape[0]} differ: align depth to colour "
-                                           f"(align_depth:=true)")
-            return None, None
-        return depth, scale
+        c = self.cfg
+        size = (c["image_width"], c["image_height"])
+        intr, source = resolve_intrinsics(width, height, c["camera_intrinsics"], size,
+                                          self._info_intrinsics, self._info_size)
+        if source == "config scaled" and self.frames.first_time("scaled_intrinsics"):
+            self.log("WARN", f"frames are {width}x{height} but camera_intrinsics are for "
+                             f"{size[0]}x{size[1]}: scaling them; publish CameraInfo or set "
+                             f"image_width/image_height")
+        return intr
 
     def _set_mode(self, mode):
-        if mode != self._mode:
-            self._mode = mode
+        if self.modes.use(mode):
             if mode == "depth":
                 self.log("INFO", f"mode depth: 3D landmarks from {self.cfg['depth_image_topic']}")
             else:
@@ -319,11 +237,8 @@ class SkeletalModelNode:
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
     def _stale(self, arrived):
-        """A frame from before the camera was declared lost (it waited behind a slow
-        inference): a command from it would move the arms after the statechart said hold,
-        and it must not declare the camera back. Call with _camera_lock held."""
-        if (self._camera_ok is not False
-                or time.monotonic() - arrived <= self.cfg["camera_timeout_s"]):
+        """core.camera_session.CameraWatch.stale, counted. Call with _camera_lock held."""
+        if not self.watch.stale(arrived, time.monotonic()):
             return False
         self.stats["stale"] += 1
         return True
@@ -335,14 +250,13 @@ class SkeletalModelNode:
                 return
         self._set_camera(True)
         try:
-            img, order = self._to_color(color)
-            if img is None:
-                return
+            img, order = color_pixels(color)
             depth = scale = None
             if depth_msg is not None:
-                depth, scale = self._to_depth(depth_msg, img.shape)
-                if depth is None:
-                    return
+                depth, scale = depth_pixels(depth_msg, img.shape)
+        except ImageProblem as exc:
+            self.report_once(exc.kind, str(exc))
+            return
         except ValueError as exc:
             self.report_once("image_size", f"image could not be read ({exc})")
             return
@@ -353,7 +267,7 @@ class SkeletalModelNode:
         res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
         t_processed = time.monotonic()
         self.stats["processed"] += 1
-        self._done_at.append(time.monotonic())
+        self.frames.done_at.append(time.monotonic())
         with self._feed_lock:
             self._feed = (img, order, res.pose, res.tracked, color.header)
             self._feed_seq += 1
@@ -365,7 +279,7 @@ class SkeletalModelNode:
         # Running totals: a benchmark divides their change by the change of "processed".
         self.stats["work_s"] += t_end - t_start
         self.stats["inference_s"] += inference
-        self._timing.append((transport, t_start - received, t_converted - t_start, inference,
+        self.frames.timing.append((transport, t_start - received, t_converted - t_start, inference,
                              t_processed - t_converted - inference, t_end - t_processed,
                              t_end - received))
 
@@ -374,69 +288,44 @@ class SkeletalModelNode:
             self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
         if res.command is None:
             self.stats["untracked"] += 1
-            if self._person is not False:
-                self._person = False
-                why = "nobody in view" if res.pose is None else "an arm or hip landmark is missing"
-                self.event("person_lost", f"person lost ({why}): holding the last command")
+            lost = self.watch.person_lost(res.pose is not None)
+            if lost:
+                self.event(*lost)
             return
         with self._camera_lock:   # atomic with camera_lost: no command after it
             if self._stale(received):
                 return
             self.publish_command(res.command, stamp)
-        if self._person is not True:
-            self._person = True
-            self.event("person_found", "person found: imitating")
+        found = self.watch.person_found()
+        if found:
+            self.event(*found)
 
     def publish_command(self, command, stamp):
-        if not np.all(np.isfinite(command)):
-            return
-        rate = self.frame_rate() or 15.0
-        # Never less than the move needs at the configured speed (see safety.step_duration).
-        tfs = rospy.Duration.from_sec(step_duration(
-            self._last_command, command, self.cfg["speed_fraction"],
-            self.cfg["command_time_s"] or 1.0 / rate))
-        self._last_command = np.array(command, dtype=float)
-        for pub, names, values in ((self.pub_left, LEFT_ARM_JOINTS, command[:5]),
-                                   (self.pub_right, RIGHT_ARM_JOINTS, command[5:])):
-            msg = JointTrajectory()
-            msg.joint_names = list(names)
-            msg.points = [JointTrajectoryPoint(positions=[float(v) for v in values],
-                                               time_from_start=tfs)]
-            pub.publish(msg)
-        js = JointState()
-        js.header.stamp = stamp
-        js.name = list(ARM_JOINTS)
-        js.position = [float(v) for v in command]
-        self.pub_angles.publish(js)
-        self.stats["published"] += 1
-        self._latency.append(rospy.get_time() - stamp.to_sec())
+        """The arm commands and joint angles (ros/messages.py, as `peppertrace offline` writes
+        them); nothing for a command with a non-finite value."""
+        messages = self.output.messages(command, stamp, self.frame_rate())
+        for topic, msg in messages:
+            self.publishers[topic].publish(msg)
+        if messages:
+            self.stats["published"] += 1
+            self.frames.latency.append(rospy.get_time() - stamp.to_sec())
 
     # --- main loop: feed, watchdog, status ----------------------------------------------------
-    def timing(self):
-        """Per stage {p50, p95, mean} in ms over the last frames (TIMING_STAGES), or None."""
-        if not self._timing:
-            return None
-        t = np.array(self._timing) * 1000.0
-        p = np.percentile(t, [50, 95], axis=0)
-        m = t.mean(axis=0)
-        return {name: {"p50": round(float(p[0, i]), 2), "p95": round(float(p[1, i]), 2),
-                       "mean": round(float(m[i]), 2)} for i, name in enumerate(TIMING_STAGES)}
-
     def status(self):
-        lat = np.array(self._latency) if self._latency else None
         counts = self.pipeline.counts
         est = self.pipeline.estimator
-        return {**self.stats, "enabled": self._enabled, "mode": self._mode,
+        p50, p95 = self.frames.latency_percentiles()
+        return {**self.stats, "enabled": self._enabled, "mode": self.modes.mode,
                 "filter": self.pipeline.filter_name, "filtered_frames": counts["tracked"],
                 "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
-                "refused": counts["refused"], "person": self._person,
-                "camera_ok": self._camera_ok, "frame_rate": self.frame_rate(),
+                "refused": counts["refused"], "person": self.watch.person,
+                "camera_ok": self.watch.camera_ok, "frame_rate": self.frame_rate(),
                 "processing_fps": self.processing_rate(),
-                "latency_p50_s": float(np.percentile(lat, 50)) if lat is not None else None,
-                "latency_p95_s": float(np.percentile(lat, 95)) if lat is not None else None,
-                "timing_ms": self.timing(), "inference_threads": est.threads,
+                "latency_p50_s": p50, "latency_p95_s": p95,
+                "timing_ms": self.frames.timing_ms(), "inference_threads": est.threads,
                 "thread_switches": est.chooser.switches if est.chooser else 0,
-                "reported": sorted(self._reported), "bad_frame_kinds": dict(self._bad_kinds)}
+                "reported": sorted(self.frames.reported),
+                "bad_frame_kinds": dict(self.frames.bad_kinds)}
 
     def spin_once(self):
         self._publish_feed()
@@ -462,14 +351,14 @@ class SkeletalModelNode:
         self.pub_feed.publish(bgr_message(bgr, header))
 
     def _watch_camera(self):
-        last = self._last_color_wall
-        if last is None:
-            if "no_frames" not in self._reported and time.monotonic() - self._started > 5.0:
-                self._reported.add("no_frames")
+        now = time.monotonic()
+        ok = self.watch.silent(self.modes.last_color, now)
+        if ok is None:
+            if now - self._started > 5.0 and self.frames.first_time("no_frames"):
                 self.log("WARN", f"no images on {self.cfg['color_image_topic']} yet: is the "
                                  f"camera or video driver running?")
             return
-        self._set_camera(time.monotonic() - last <= self.cfg["camera_timeout_s"])
+        self._set_camera(ok)
 
     def _set_camera(self, ok):
         """camera_lost / camera_ok once per change, from the main loop or the worker.
@@ -479,18 +368,9 @@ class SkeletalModelNode:
         camera_ok and would miss a person_found that came first.
         """
         with self._camera_lock:
-            was = self._camera_ok
-            if ok == was:
-                return
-            self._camera_ok = ok
-            if not ok:
-                # Whoever is in view when the frames return is news for the statechart.
-                self._person = None
-                self.event("camera_lost", f"camera lost: no images on "
-                                          f"{self.cfg['color_image_topic']} for "
-                                          f"{self.cfg['camera_timeout_s']} s", "WARN")
-            elif was is False:
-                self.event("camera_ok", "camera back: images arriving again")
+            change = self.watch.camera(ok)
+            if change:
+                self.event(*change)
 
     def run(self):
         rate = rospy.Rate(self.cfg["feed_rate_hz"])

@@ -6,8 +6,18 @@ import sys
 import rospy
 
 from peppertrace.core import skeletal_config
-from peppertrace.core.config import ConfigError
-from peppertrace.ros.skeletal_model import DEFAULT_CONFIG, SkeletalModelNode, load_node_config
+from peppertrace.core.config import ConfigError, check_config
+from peppertrace.ros.skeletal_model import DEFAULT_CONFIG, SkeletalModelNode
+
+
+def load_node_config(path, overrides):
+    """The file's config with private-parameter overrides, checked as one."""
+    cfg = skeletal_config.load(path)
+    if overrides:
+        cfg = check_config({**cfg, **overrides}, skeletal_config.SCHEMA,
+                           source=f"{path} with ROS parameters {sorted(overrides)}")
+        cfg = skeletal_config.from_dict(cfg, source=str(path))
+    return cfg
 
 
 def private_overrides():
