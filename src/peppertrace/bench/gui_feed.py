@@ -13,14 +13,15 @@ import numpy as np
 
 from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
 from peppertrace.core.synthetic import gesture
+from peppertrace.core import topics
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="seconds (0: forever)")
     parser.add_argument("--angles-hz", type=float, default=30.0)
     parser.add_argument("--states-hz", type=float, default=50.0)
-    parser.add_argument("--angles-topic", default="/peppertrace/joint_angles")
-    parser.add_argument("--states-topic", default="/joint_states")
+    parser.add_argument("--angles-topic", default=topics.JOINT_ANGLES)
+    parser.add_argument("--states-topic", default=topics.JOINT_STATES)
     args = parser.parse_args(argv)
 
     import rospy

@@ -23,6 +23,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from peppertrace.core import topics
+
 REPO = Path(__file__).resolve().parents[3]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
 SIZES = ((640, 480), (1280, 720))
@@ -147,14 +149,14 @@ class _Feeder:
         self.rospy = rospy
         self.arrivals = []  # (arrival time, image stamp) of each JointState
         self.status = {}
-        rospy.Subscriber("/peppertrace/joint_angles", JointState, lambda m: self.arrivals.append(
+        rospy.Subscriber(topics.JOINT_ANGLES, JointState, lambda m: self.arrivals.append(
             (rospy.get_time(), m.header.stamp.to_sec())))
-        rospy.Subscriber("/skeletal_model/status", String,
+        rospy.Subscriber(topics.SKELETAL_STATUS, String,
                          lambda m: self.status.update(json.loads(m.data)))
-        self.pub_c = rospy.Publisher("/camera/color/image_raw", Image, queue_size=2)
-        self.pub_d = rospy.Publisher("/camera/aligned_depth_to_color/image_raw", Image,
+        self.pub_c = rospy.Publisher(topics.COLOR_IMAGE, Image, queue_size=2)
+        self.pub_d = rospy.Publisher(topics.DEPTH_IMAGE, Image,
                                      queue_size=2)
-        self.pub_i = rospy.Publisher("/camera/color/camera_info", CameraInfo, queue_size=2)
+        self.pub_i = rospy.Publisher(topics.CAMERA_INFO, CameraInfo, queue_size=2)
 
     def wait_for_node(self, node, timeout=60.0):
         deadline = time.monotonic() + timeout

@@ -1,4 +1,4 @@
-"""The /gui/commands grammar: one small parser, never eval.
+"""The command grammar (topics.GUI_COMMANDS): one small parser, never eval.
 
     CONNECT,<ip>,<port>        CONNECT,<ip> (port 9559)      CONNECT,sim
     DISCONNECT                 START_DEMONSTRATE             STOP_DEMONSTRATE

@@ -7,6 +7,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from . import topics
+
 LEFT_ARM_JOINTS = ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw")
 RIGHT_ARM_JOINTS = ("RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw")
 # The order of every 10-vector in PepperTrace (filters, safety, CSV columns).
@@ -47,8 +49,8 @@ OTHER_JOINTS_AT_REST = MappingProxyType({
 })
 
 ARM_COMMAND_TOPICS = MappingProxyType({
-    "left": "/pepper_dcm/LeftArm_controller/command",
-    "right": "/pepper_dcm/RightArm_controller/command",
+    "left": topics.LEFT_ARM_COMMAND,
+    "right": topics.RIGHT_ARM_COMMAND,
 })
 
 # --- kinematics ---------------------------------------------------------------------------

@@ -8,17 +8,18 @@ from types import MappingProxyType
 
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.pepper import ARM_COMMAND_TOPICS
+from . import topics
 
 # Roles of the topics the kinds refer to, with the topic contract's names as defaults.
 DEFAULT_TOPICS = MappingProxyType({
     "left_arm_command": ARM_COMMAND_TOPICS["left"],
     "right_arm_command": ARM_COMMAND_TOPICS["right"],
-    "joint_angles": "/peppertrace/joint_angles",
-    "joint_states": "/joint_states",
-    "color": "/camera/color/image_raw",
-    "color_info": "/camera/color/camera_info",
-    "depth": "/camera/aligned_depth_to_color/image_raw",
-    "skeleton_feed": "/mediapipe/image_feed",
+    "joint_angles": topics.JOINT_ANGLES,
+    "joint_states": topics.JOINT_STATES,
+    "color": topics.COLOR_IMAGE,
+    "color_info": topics.CAMERA_INFO,
+    "depth": topics.DEPTH_IMAGE,
+    "skeleton_feed": topics.SKELETON_FEED,
 })
 
 KINDS = MappingProxyType({

@@ -7,6 +7,7 @@ import os
 
 from .config import REQUIRED, ConfigError, check_config, load_config, one_of, positive, ros_name
 from .record_topics import DEFAULT_TOPICS, KINDS
+from . import topics
 
 
 def _kinds_or_topics(value):
@@ -46,17 +47,17 @@ INPUTS = {
 }
 
 SCHEMA = {
-    "gui_system_logs_topic": (str, "/gui/system_logs", "messages for the user", ros_name),
-    "gui_commands_topic": (str, "/gui/commands", "commands from the GUI and stubs", ros_name),
-    "skeletal_model_feed_topic": (str, "/mediapipe/image_feed", "skeleton overlay images", ros_name),
-    "state_topic": (str, "/peppertrace/state", "latched JSON: active states and what is allowed",
+    "gui_system_logs_topic": (str, topics.SYSTEM_LOGS, "messages for the user", ros_name),
+    "gui_commands_topic": (str, topics.GUI_COMMANDS, "commands from the GUI and stubs", ros_name),
+    "skeletal_model_feed_topic": (str, topics.SKELETON_FEED, "skeleton overlay images", ros_name),
+    "state_topic": (str, topics.STATE, "latched JSON: active states and what is allowed",
                     ros_name),
-    "demos_topic": (str, "/peppertrace/demos", "latched JSON list of the recorded demos", ros_name),
-    "color_image_topic": (str, "/camera/color/image_raw", "watched for the frames-arrive guard",
+    "demos_topic": (str, topics.RECORDINGS, "latched JSON list of the recorded demos", ros_name),
+    "color_image_topic": (str, topics.COLOR_IMAGE, "watched for the frames-arrive guard",
                           ros_name),
-    "skeletal_model_enable_service": (str, "/skeletal_model/enable",
+    "skeletal_model_enable_service": (str, topics.SKELETAL_ENABLE,
                                       "std_srvs/SetBool of the skeletal model", ros_name),
-    "skeletal_model_events_topic": (str, "/peppertrace/skeletal_model/events",
+    "skeletal_model_events_topic": (str, topics.SKELETAL_EVENTS,
                                     "person_found / person_lost events", ros_name),
     "frame_timeout_s": (float, 1.0, "no frame for this long means the camera is lost", positive),
     "robot_config": (str, "robot.yaml", "robot handler configuration, relative to this file's "

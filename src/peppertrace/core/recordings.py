@@ -2,7 +2,7 @@
 
 Pure filesystem logic (no rosbag): naming, the next free recording number, listing, deleting
 and renaming. Every path built from user input is checked to stay inside data_dir, because
-names arrive from the /gui/commands topic, which anyone on the ROS network can publish to.
+names arrive on the commands topic, which anyone on the ROS network can publish to.
 Reading a bag's index (duration, topics) is the ROS side's job; it comes in as `info_of`.
 """
 import os

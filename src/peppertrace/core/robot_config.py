@@ -7,15 +7,16 @@ import math
 
 from peppertrace.core.config import check_config
 from peppertrace.core.pepper import ARM_COMMAND_TOPICS
+from . import topics
 
 # config/pepper_sim.yaml (loaded as the pepper_sim node's private parameters).
 PEPPER_SIM_DEFAULTS = {
     "left_command_topic": ARM_COMMAND_TOPICS["left"],    # trajectory_msgs/JointTrajectory in
     "right_command_topic": ARM_COMMAND_TOPICS["right"],
-    "joint_states_topic": "/joint_states",                # sensor_msgs/JointState out
+    "joint_states_topic": topics.JOINT_STATES,                # sensor_msgs/JointState out
     "rate_hz": 50.0,                                      # control and /joint_states rate
-    "report_topic": "/pepper_sim/report",                 # latched std_msgs/String, JSON
-    "stick_figure_topic": "/pepper_sim/stick_figure",     # sensor_msgs/Image bgr8
+    "report_topic": topics.SIM_REPORT,                 # latched std_msgs/String, JSON
+    "stick_figure_topic": topics.SIM_STICK_FIGURE,     # sensor_msgs/Image bgr8
     "stick_figure_rate_hz": 4.0,                          # 0 turns the figure off
     "stick_figure_width": 480,
     "stick_figure_height": 240,
@@ -27,7 +28,7 @@ PLACEHOLDERS = ("{ip}", "{port}", "{network_interface}")
 # config/robot.yaml: which handler CONNECT uses, and how each one brings its robot up.
 ROBOT_DEFAULTS = {
     "robot": "pepper",            # a key of peppertrace.ros.robot.ROBOT_HANDLERS; ip 'sim' -> sim
-    "ready_topic": "/joint_states",   # connected once a message arrives here
+    "ready_topic": topics.JOINT_STATES,   # connected once a message arrives here
     "ready_timeout_s": 30.0,      # connection_failed when nothing arrives in this time
     "stop_timeout_s": 10.0,       # after SIGINT, wait this long before terminating
     "silence_timeout_s": 3.0,     # robot_lost when ready_topic falls silent this long (0: never)

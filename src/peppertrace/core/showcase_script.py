@@ -3,7 +3,7 @@
     defaults: {record_s: 8}        # values for {placeholders}; the node's ~<key> params win
     timeout_s: 30                  # default timeout of every wait
     steps:
-      - send: CONNECT,sim,9559                 # a /gui/commands string (checked by the grammar)
+      - send: CONNECT,sim,9559                 # a command string (checked by the grammar)
       - wait_state: Robot_Connected_Idle       # an active state, or its last part (Tracking)
         timeout_s: 40
       - wait_s: "{record_s}"                   # sleep

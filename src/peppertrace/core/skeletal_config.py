@@ -10,6 +10,7 @@ import os
 from .config import (REQUIRED, ConfigError, check_config, load_config, non_negative, one_of,
                      positive, ros_name)
 from .depth import intrinsics_from_matrix
+from . import topics
 
 MODELS = ("lite", "full", "heavy")
 
@@ -43,28 +44,28 @@ SCHEMA = {
                     positive),
     "image_height": (int, 720, "height of the colour and depth images camera_intrinsics are for",
                      positive),
-    "color_image_topic": (str, "/camera/color/image_raw", "colour image topic", ros_name),
-    "depth_image_topic": (str, "/camera/aligned_depth_to_color/image_raw",
+    "color_image_topic": (str, topics.COLOR_IMAGE, "colour image topic", ros_name),
+    "depth_image_topic": (str, topics.DEPTH_IMAGE,
                           "depth image aligned to colour (16UC1 mm or 32FC1 m)", ros_name),
-    "left_arm_command_topic": (str, "/pepper_dcm/LeftArm_controller/command",
+    "left_arm_command_topic": (str, topics.LEFT_ARM_COMMAND,
                                "left arm trajectory_msgs/JointTrajectory", ros_name),
-    "right_arm_command_topic": (str, "/pepper_dcm/RightArm_controller/command",
+    "right_arm_command_topic": (str, topics.RIGHT_ARM_COMMAND,
                                 "right arm trajectory_msgs/JointTrajectory", ros_name),
-    "gui_commands_topic": (str, "/gui/commands", "user commands (FILTER,<name>)", ros_name),
-    "skeletal_model_feed_topic": (str, "/mediapipe/image_feed",
+    "gui_commands_topic": (str, topics.GUI_COMMANDS, "user commands (FILTER,<name>)", ros_name),
+    "skeletal_model_feed_topic": (str, topics.SKELETON_FEED,
                                   "camera image with the skeleton drawn (bgr8)", ros_name),
     # --- this implementation
-    "camera_info_topic": (str, "/camera/color/camera_info",
+    "camera_info_topic": (str, topics.CAMERA_INFO,
                           "colour CameraInfo; its K wins over camera_intrinsics", ros_name),
-    "joint_angles_topic": (str, "/peppertrace/joint_angles",
+    "joint_angles_topic": (str, topics.JOINT_ANGLES,
                            "the ten commanded angles as sensor_msgs/JointState", ros_name),
-    "events_topic": (str, "/peppertrace/skeletal_model/events",
+    "events_topic": (str, topics.SKELETAL_EVENTS,
                      "person_found/person_lost/camera_lost/camera_ok (std_msgs/String)", ros_name),
-    "system_logs_topic": (str, "/gui/system_logs", "'[LEVEL] [Skeletal Model] text' for the GUI",
+    "system_logs_topic": (str, topics.SYSTEM_LOGS, "'[LEVEL] [Skeletal Model] text' for the GUI",
                           ros_name),
-    "enable_service": (str, "/skeletal_model/enable", "std_srvs/SetBool that turns inference on/off",
+    "enable_service": (str, topics.SKELETAL_ENABLE, "std_srvs/SetBool that turns inference on/off",
                        ros_name),
-    "status_topic": (str, "/skeletal_model/status",
+    "status_topic": (str, topics.SKELETAL_STATUS,
                      "latched JSON counters (frames, processed, dropped, tracked...), 1 Hz", ros_name),
     "start_enabled": (bool, False, "run inference from start (no statechart to enable it)"),
     "sync_slop": (float, 0.05, "seconds a colour and a depth stamp may differ to pair", positive),

@@ -11,6 +11,7 @@ from peppertrace.core.config import (ConfigError, check_config, describe as desc
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.record_topics import KINDS
 from peppertrace.io.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
+from peppertrace.core import topics
 
 __all__ = ["ConfigError", "SCHEMA", "check", "load_gui_config", "describe"]
 
@@ -55,20 +56,21 @@ def _size(value):
 
 
 SCHEMA = {
-    "gui_system_logs_topic": (str, "/gui/system_logs", "messages shown in the log box", ros_name),
-    "gui_commands_topic": (str, "/gui/commands", "where the buttons' commands are published",
+    "gui_system_logs_topic": (str, topics.SYSTEM_LOGS, "messages shown in the log box", ros_name),
+    "gui_commands_topic": (str, topics.GUI_COMMANDS, "where the buttons' commands are published",
                            ros_name),
-    "skeletal_model_feed_topic": (str, "/mediapipe/image_feed",
+    "skeletal_model_feed_topic": (str, topics.SKELETON_FEED,
                                   "camera image with the skeleton drawn (bgr8)", ros_name),
-    "skeletal_model_status_topic": (str, "/skeletal_model/status",
+    "skeletal_model_status_topic": (str, topics.SKELETAL_STATUS,
                                     "latched JSON of the skeletal model (its current filter)",
                                     ros_name),
-    "joint_angles_topic": (str, "/peppertrace/joint_angles", "commanded ten arm angles",
+    "joint_angles_topic": (str, topics.JOINT_ANGLES, "commanded ten arm angles",
                            ros_name),
-    "joint_states_topic": (str, "/joint_states", "measured joint angles of the robot", ros_name),
-    "state_topic": (str, "/peppertrace/state", "latched statechart state and allowed commands",
+    "joint_states_topic": (str, topics.JOINT_STATES, "measured joint angles of the robot",
+                           ros_name),
+    "state_topic": (str, topics.STATE, "latched statechart state and allowed commands",
                     ros_name),
-    "demos_topic": (str, "/peppertrace/demos", "latched list of recorded demos", ros_name),
+    "demos_topic": (str, topics.RECORDINGS, "latched list of recorded demos", ros_name),
     "data_dir": (str, "~/peppertrace_demos",
                  "where BROWSE opens: the recorder's data_dir (launch arg data_dir overrides)"),
     "robot_ip": (str, "sim", "robot address shown at start; 'sim' is the simulated Pepper "

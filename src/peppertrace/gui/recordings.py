@@ -1,6 +1,6 @@
 """The demo library panel: the recorder's recordings with replay, rename and delete.
 
-Nothing here touches files: every action is a /gui/commands string that the recorder serves,
+Nothing here touches files: every action is a command string that the recorder serves,
 and the list refreshes from its latched /peppertrace/demos answer. A row is one recording
 (`<demo>/demo_<N>`); replay plays that recording, rename and delete act on its whole demo,
 as the grammar's RENAME_DEMO and DELETE_DEMO take a demo name.

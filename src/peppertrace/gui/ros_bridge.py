@@ -100,7 +100,7 @@ class RosBridge(Bridge):
 
     # ---- Qt thread ----
     def publish(self, command):
-        """Publish one /gui/commands string (logged like the spec's unit test shows)."""
+        """Publish one command on the commands topic (logged as the spec's unit test shows)."""
         with self._lock:
             if self._closed:
                 return False
@@ -118,7 +118,7 @@ class RosBridge(Bridge):
         rospy.on_shutdown(callback)
 
     def listen_commands(self, callback):
-        """Every /gui/commands string, from this window or another sender, in a ROS thread
+        """Every command on the commands topic, from this window or another sender, in a ROS thread
         (callers re-emit it as a queued signal)."""
         sub = rospy.Subscriber(self.config["gui_commands_topic"], String,
                                lambda m: callback(m.data), queue_size=50)

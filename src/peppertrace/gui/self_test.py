@@ -1,7 +1,7 @@
 """The spec's GUI unit test (`demonstration_gui.launch unit_test:=true`), automated.
 
 Presses every button in the spec's order, one a step, opens the file dialog and clears the
-log box, then checks that each expected command came back over /gui/commands.
+log box, then checks that each expected command came back on the commands topic.
 """
 from PyQt5.QtCore import QObject, QTimer, pyqtSignal
 from PyQt5.QtWidgets import QApplication

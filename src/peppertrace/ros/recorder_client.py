@@ -1,6 +1,6 @@
 """A program that drives the demonstration recorder the way a user at the GUI does.
 
-It sends /gui/commands strings and watches the recorder's latched /peppertrace/state and
+It sends command strings (core.commands) and watches the recorder's latched /peppertrace/state and
 /peppertrace/demos, and the system log for the last warning or error (which explains a wait
 that never ends). The demo_script node and the spec's recorder unit-test stub are both one.
 """
@@ -13,6 +13,7 @@ import rospy
 from std_msgs.msg import String
 
 from peppertrace.core.showcase_script import state_active
+from peppertrace.core import topics
 
 
 class StepFailed(RuntimeError):
@@ -20,9 +21,9 @@ class StepFailed(RuntimeError):
 
 
 class RecorderClient:
-    def __init__(self, component, commands_topic="/gui/commands",
-                 state_topic="/peppertrace/state", demos_topic="/peppertrace/demos",
-                 logs_topic="/gui/system_logs"):
+    def __init__(self, component, commands_topic=topics.GUI_COMMANDS,
+                 state_topic=topics.STATE, demos_topic=topics.RECORDINGS,
+                 logs_topic=topics.SYSTEM_LOGS):
         self.component = component
         self.pub = rospy.Publisher(commands_topic, String, queue_size=10)
         self.logs = rospy.Publisher(logs_topic, String, queue_size=20)

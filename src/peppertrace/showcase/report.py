@@ -21,21 +21,22 @@ import numpy as np
 from peppertrace.io.angle_plot import plot_joint_angles
 from peppertrace.core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
+from peppertrace.core import topics
 
 ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
 TOPICS = {
-    "left": "/pepper_dcm/LeftArm_controller/command",
-    "right": "/pepper_dcm/RightArm_controller/command",
-    "angles": "/peppertrace/joint_angles",
-    "joint_states": "/joint_states",
-    "feed": "/mediapipe/image_feed",
-    "state": "/peppertrace/state",
-    "status": "/skeletal_model/status",
-    "sim_report": "/pepper_sim/report",
+    "left": topics.LEFT_ARM_COMMAND,
+    "right": topics.RIGHT_ARM_COMMAND,
+    "angles": topics.JOINT_ANGLES,
+    "joint_states": topics.JOINT_STATES,
+    "feed": topics.SKELETON_FEED,
+    "state": topics.STATE,
+    "status": topics.SKELETAL_STATUS,
+    "sim_report": topics.SIM_REPORT,
 }
 RUN_BAG_TOPICS = [TOPICS[k] for k in ("left", "right", "angles", "joint_states", "state",
-                                      "status", "sim_report")] + ["/gui/system_logs",
-                                                                  "/gui/commands"]
+                                      "status", "sim_report")] + [topics.SYSTEM_LOGS,
+                                                                  topics.GUI_COMMANDS]
 SUMMARY_KEYS = ("frames", "tracked_frames", "fps", "latency_ms_p50", "latency_ms_p95",
                 "commands_published", "commands_clamped", "commands_refused",
                 "replay_tracking_error_deg")

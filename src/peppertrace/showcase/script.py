@@ -1,6 +1,6 @@
 """demo_script node: drives the demonstration recorder through a scripted sequence.
 
-It does only what a user at the GUI does: sends /gui/commands strings and watches the
+It does only what a user at the GUI does: sends command strings and watches the
 recorder's latched /peppertrace/state and /peppertrace/demos. Each step is logged (rosout
 and /gui/system_logs). Exit 0 when every step succeeded; 1 with a message naming the step
 that failed (the last error of the system log with it); 2 for a script that cannot run.
@@ -15,13 +15,14 @@ import rospy
 
 from peppertrace.core.showcase_script import ScriptError, fill, load_script, newest_recording
 from peppertrace.ros.recorder_client import RecorderClient, StepFailed
+from peppertrace.core import topics
 
 COMPONENT = "Demo Script"
 
 
 class DemoScript(RecorderClient):
-    def __init__(self, script, commands_topic="/gui/commands", state_topic="/peppertrace/state",
-                 demos_topic="/peppertrace/demos", logs_topic="/gui/system_logs"):
+    def __init__(self, script, commands_topic=topics.GUI_COMMANDS, state_topic=topics.STATE,
+                 demos_topic=topics.RECORDINGS, logs_topic=topics.SYSTEM_LOGS):
         super().__init__(COMPONENT, commands_topic, state_topic, demos_topic, logs_topic)
         self.script = script
         self.values = dict(script.defaults)
@@ -33,7 +34,7 @@ class DemoScript(RecorderClient):
 
     def run(self):
         self.wait(lambda: self.state is not None and self.recorder_listens(),
-                  "the demonstration recorder (/peppertrace/state and /gui/commands)",
+                  f"the demonstration recorder ({self.state_topic} and {self.pub.resolved_name})",
                   self.script.steps[0].timeout_s)
         self.log("INFO", f"running {len(self.script.steps)} steps")
         for step in self.script.steps:

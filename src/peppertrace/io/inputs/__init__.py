@@ -1,4 +1,4 @@
-"""User input handlers (spec 8.1): each turns a device's input into /gui/commands strings.
+"""User input handlers (spec 8.1): each turns a device's input into command strings (core.commands).
 
 `INPUT_HANDLERS` maps a config name to the class; `make_input_handlers` builds the ones a
 config enables, e.g. ``{"keyboard": {}, "pedal": {"device": "PCsensor FootSwitch"}}``.

@@ -1,7 +1,7 @@
 """The one small interface every user input device implements (spec 8.1).
 
 An input handler polls its device in its own thread and turns what the user does into
-command strings of the /gui/commands grammar (``TOGGLE_RECORD``...), handed to `emit`.
+command strings of the command grammar (core.commands) (``TOGGLE_RECORD``...), handed to `emit`.
 The node turns those into statechart triggers exactly as it does for the GUI's commands,
 so adding a device is one class here and one entry in `INPUT_HANDLERS`.
 """
@@ -18,7 +18,7 @@ _COMMAND = re.compile(r"^[A-Z][A-Z_]*(,[^\n]*)?$")
 def check_command(command, where):
     if not isinstance(command, str) or not _COMMAND.match(command):
         raise InterfaceError(f"{where}: {command!r} is not a command: bind keys to commands "
-                             "of /gui/commands such as TOGGLE_RECORD or STOP_ALL")
+                             "such as TOGGLE_RECORD or STOP_ALL (core.commands)")
     return command
 
 

@@ -11,6 +11,7 @@ from peppertrace.core.showcase_script import ScriptError, load_script
 from peppertrace.paths import config_dir
 from peppertrace.ros.recorder_client import StepFailed
 from peppertrace.showcase.script import COMPONENT, DemoScript
+from peppertrace.core import topics
 
 
 def _write_result(path, result):
@@ -35,8 +36,8 @@ def main(argv=None):
         _write_result(result_path, result)
         return 2
     node = DemoScript(script, *(rospy.get_param("~" + k, d) for k, d in (
-        ("commands_topic", "/gui/commands"), ("state_topic", "/peppertrace/state"),
-        ("demos_topic", "/peppertrace/demos"), ("logs_topic", "/gui/system_logs"))))
+        ("commands_topic", topics.GUI_COMMANDS), ("state_topic", topics.STATE),
+        ("demos_topic", topics.RECORDINGS), ("logs_topic", topics.SYSTEM_LOGS))))
     code = 0
     try:
         node.run()

@@ -14,6 +14,8 @@ import sys
 
 import rospy
 
+from peppertrace.core import topics
+
 
 def ros_driver_installed():
     import rospkg
@@ -75,9 +77,9 @@ def stream(width, height, fps, align):
     scale = float(profile.get_device().first_depth_sensor().get_depth_scale())
     aligner = rs.align(rs.stream.color) if align else None
     bridge = CvBridge()
-    pub_c = rospy.Publisher("/camera/color/image_raw", Image, queue_size=2)
-    pub_d = rospy.Publisher("/camera/aligned_depth_to_color/image_raw", Image, queue_size=2)
-    pub_i = rospy.Publisher("/camera/color/camera_info", CameraInfo, queue_size=2)
+    pub_c = rospy.Publisher(topics.COLOR_IMAGE, Image, queue_size=2)
+    pub_d = rospy.Publisher(topics.DEPTH_IMAGE, Image, queue_size=2)
+    pub_i = rospy.Publisher(topics.CAMERA_INFO, CameraInfo, queue_size=2)
     rospy.loginfo(f"realsense_camera: streaming {size[0]}x{size[1]} at {fps} fps with "
                   f"pyrealsense2 (realsense2_camera not installed)")
     frame_id = "camera_color_optical_frame"

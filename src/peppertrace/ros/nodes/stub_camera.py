@@ -17,6 +17,7 @@ from sensor_msgs.msg import CameraInfo, Image
 
 from peppertrace.core.depth import Intrinsics
 from peppertrace.ros.video_driver import camera_info_msg
+from peppertrace.core import topics
 
 DEFAULT_IMAGE = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg"
 
@@ -34,9 +35,9 @@ def main():
     depth_m = float(rospy.get_param("~depth_m", 2.5))
     count = int(rospy.get_param("~count", 5))
     period = float(rospy.get_param("~period", 1.0))
-    color_topic = rospy.get_param("~color_topic", "/camera/color/image_raw")
-    depth_topic = rospy.get_param("~depth_topic", "/camera/aligned_depth_to_color/image_raw")
-    info_topic = rospy.get_param("~info_topic", "/camera/color/camera_info")
+    color_topic = rospy.get_param("~color_topic", topics.COLOR_IMAGE)
+    depth_topic = rospy.get_param("~depth_topic", topics.DEPTH_IMAGE)
+    info_topic = rospy.get_param("~info_topic", topics.CAMERA_INFO)
     bgr = cv2.imread(path)
     if bgr is None:
         rospy.logfatal(f"stub camera: cannot read image {path!r}: give an existing photo as "

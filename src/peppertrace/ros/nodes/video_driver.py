@@ -11,6 +11,7 @@ from sensor_msgs.msg import CameraInfo, Image
 from peppertrace.io.sources import SourceError, open_source
 from peppertrace.ros.video_driver import (FrameCache, camera_info_msg, depth_in_millimetres,
                                        play, resize_frame)
+from peppertrace.core import topics
 
 
 def main():
@@ -30,12 +31,12 @@ def main():
                        ".bag, a video or a folder of images)")
         return 1
     bridge = CvBridge()
-    pub_c = rospy.Publisher(rospy.get_param("~color_topic", "/camera/color/image_raw"), Image,
+    pub_c = rospy.Publisher(rospy.get_param("~color_topic", topics.COLOR_IMAGE), Image,
                             queue_size=2)
     pub_d = rospy.Publisher(rospy.get_param("~depth_topic",
-                                            "/camera/aligned_depth_to_color/image_raw"), Image,
+                                            topics.DEPTH_IMAGE), Image,
                             queue_size=2)
-    pub_i = rospy.Publisher(rospy.get_param("~info_topic", "/camera/color/camera_info"),
+    pub_i = rospy.Publisher(rospy.get_param("~info_topic", topics.CAMERA_INFO),
                             CameraInfo, queue_size=2)
 
     def publish(frame):

@@ -1,0 +1,58 @@
+"""The topic contract: every default topic and service name, defined once.
+
+Config schemas (core/*_config.py, gui/config.py), nodes, the GUI, the showcase report and
+the tests take their defaults from here; a deployment renames a topic in config/*.yaml, not
+in code. docs/ARCHITECTURE.md's topic table is generated from CONTRACT (make docs).
+"""
+COLOR_IMAGE = "/camera/color/image_raw"
+CAMERA_INFO = "/camera/color/camera_info"
+DEPTH_IMAGE = "/camera/aligned_depth_to_color/image_raw"
+LEFT_ARM_COMMAND = "/pepper_dcm/LeftArm_controller/command"
+RIGHT_ARM_COMMAND = "/pepper_dcm/RightArm_controller/command"
+JOINT_ANGLES = "/peppertrace/joint_angles"
+JOINT_STATES = "/joint_states"
+SKELETON_FEED = "/mediapipe/image_feed"
+GUI_COMMANDS = "/gui/commands"
+SYSTEM_LOGS = "/gui/system_logs"
+STATE = "/peppertrace/state"
+RECORDINGS = "/peppertrace/demos"
+SKELETAL_EVENTS = "/peppertrace/skeletal_model/events"
+SKELETAL_STATUS = "/skeletal_model/status"
+SKELETAL_ENABLE = "/skeletal_model/enable"
+SIM_REPORT = "/pepper_sim/report"
+SIM_STICK_FIGURE = "/pepper_sim/stick_figure"
+
+# (name, type, who publishes) for the documentation.
+CONTRACT = (
+    (COLOR_IMAGE, "sensor_msgs/Image", "camera / video driver"),
+    (CAMERA_INFO, "sensor_msgs/CameraInfo", "camera / video driver"),
+    (DEPTH_IMAGE, "sensor_msgs/Image (16UC1 mm or 32FC1 m)", "camera / video driver"),
+    (LEFT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
+    (RIGHT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
+    (JOINT_ANGLES, "sensor_msgs/JointState (the ten commanded angles)", "skeletal_model"),
+    (JOINT_STATES, "sensor_msgs/JointState", "robot (pepper_sim)"),
+    (SKELETON_FEED, "sensor_msgs/Image (bgr8, skeleton drawn; header = the camera image's, as "
+                    "the command made from it)", "skeletal_model"),
+    (GUI_COMMANDS, "std_msgs/String (grammar in core/commands.py)",
+     "GUI, stubs, input handlers, demo_script"),
+    (SYSTEM_LOGS, "std_msgs/String `[LEVEL] [Component] text`",
+     "demonstration_recorder, skeletal_model"),
+    (STATE, 'std_msgs/String, latched, JSON `{"states": [...], "allowed": {"CONNECT": null or '
+            '"why not"}}`', "demonstration_recorder"),
+    (RECORDINGS, "std_msgs/String, latched, JSON list of the recorded demos and their "
+                 "recordings", "demonstration_recorder"),
+    (SKELETAL_EVENTS, "std_msgs/String `person_found` / `person_lost` / `camera_lost` / "
+                      "`camera_ok`", "skeletal_model"),
+    (SKELETAL_STATUS, "std_msgs/String, latched JSON: counts, rates, timings", "skeletal_model"),
+    (SKELETAL_ENABLE, "std_srvs/SetBool service", "skeletal_model"),
+    (SIM_REPORT, 'std_msgs/String, latched JSON {"refused": n, "clamped": n, '
+                 '"speed_limited": n, ...}', "pepper_sim"),
+    (SIM_STICK_FIGURE, "sensor_msgs/Image (bgr8)", "pepper_sim"),
+)
+
+
+def table():
+    """The topic contract as a Markdown table."""
+    rows = ["| topic | type | who publishes |", "|---|---|---|"]
+    rows += [f"| {name} | {kind} | {who} |" for name, kind, who in CONTRACT]
+    return "\n".join(rows) + "\n"
