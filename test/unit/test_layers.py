@@ -59,6 +59,7 @@ def test_a_clean_made_up_tree_passes(tmp_path):
     ("peppertrace/showcase/bad.py", "from peppertrace.gui import model\n", "showcase imports peppertrace.gui"),
     ("peppertrace/ros/bad.py", "from peppertrace.ros.nodes import x\n", "nothing imports an executable"),
     ("peppertrace/core/big.py", "x = 1\n" * 401, "401 lines, more than 400"),
+    ("peppertrace/ros/nodes/fat.py", "x = 1\n" * 81, "81 lines, more than 80"),
     ("peppertrace/extra/mod.py", "", "extra/ is no layer"),
 ])
 def test_each_kind_of_violation_is_found(tmp_path, rel, text, expected):

@@ -12,8 +12,9 @@ import time
 from pathlib import Path
 
 from peppertrace.io.realsense import NoCameraError
+from peppertrace.paths import config_dir
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
+DEFAULT_CONFIG = config_dir() / "skeletal_model.yaml"
 
 
 def add_parser(subparsers):

@@ -13,6 +13,7 @@ from pathlib import Path
 
 PACKAGE = "peppertrace"
 MAX_LINES = 400
+MAX_NODE_LINES = 80   # ros/nodes/*: config, init_node, spin; the work lives in ros/
 MAX_LOOSE = 3   # modules at the top of src/peppertrace, __init__.py not counted
 
 ROS = {"rospy", "rosbag", "roslib", "rospkg", "rosgraph", "rostest", "genpy", "cv_bridge",
@@ -126,6 +127,9 @@ def check(src):
         n = len(path.read_text(encoding="utf-8").splitlines())
         if n > MAX_LINES:
             problems.append(f"{rel}: {n} lines, more than {MAX_LINES}: split it by job")
+        elif layer == "ros.nodes" and n > MAX_NODE_LINES:
+            problems.append(f"{rel}: {n} lines, more than {MAX_NODE_LINES} for an executable's "
+                            "module: move the work into ros/ and keep config, init_node, spin")
         if layer == "top" and path.parent != root:
             problems.append(f"{rel}: folder {path.parent.name}/ is no layer: add it to "
                             "peppertrace.apps.layers.LAYERS or move the module")
@@ -168,7 +172,8 @@ def table(src=None):
                 for layer, names in FORBIDDEN.items()]
     rows += ["", f"Besides: core imports only {', '.join(sorted(CORE_THIRD_PARTY))} and the "
              "standard library; " + "; ".join(external) + f" (except "
-             f"{', '.join(sorted(EXTERNAL_SEAMS))}); no module has more than {MAX_LINES} lines; "
+             f"{', '.join(sorted(EXTERNAL_SEAMS))}); no module has more than {MAX_LINES} lines, no "
+             f"executable's module (ros/nodes) more than {MAX_NODE_LINES}; "
              f"at most {MAX_LOOSE} modules lie loose in src/peppertrace.", "",
              "Named seams (the only crossings the rule leaves open):", ""]
     rows += [f"- `{a}` -> `{b}`" for a, b in sorted(SEAMS)]

@@ -31,8 +31,9 @@ from peppertrace.core.camera_session import FrameStats, resolve_intrinsics
 from peppertrace.core.config import ConfigError, check_config
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.io.angle_plot import plot_joint_angles
+from peppertrace.paths import config_dir
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
+DEFAULT_CONFIG = config_dir() / "skeletal_model.yaml"
 
 
 class OfflineError(Exception):

@@ -182,7 +182,7 @@ class _Feeder:
     def feed(self, imgs, size, fps, seconds):
         """Publish for ``seconds``; returns (frames sent, wall seconds, feeder CPU seconds)."""
         from ..core.depth import Intrinsics
-        from ..ros.video_driver import camera_info_msg
+        from ..ros.camera_publisher import camera_info_msg
         from sensor_msgs.msg import Image
         rospy = self.rospy
         w, h = size

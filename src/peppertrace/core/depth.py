@@ -134,3 +134,11 @@ def lift_landmarks(pixels_xy, visibility, depth_image, intrinsics, depth_scale=N
     out[:, 2] = z
     out[np.isnan(z)] = np.nan
     return out
+
+
+def depth_in_millimetres(depth, scale):
+    """Raw depth units -> uint16 millimetres (what realsense2_camera publishes)."""
+    if abs(scale - 0.001) < 1e-9:
+        return depth.astype(np.uint16, copy=False)
+    mm = np.rint(depth.astype(np.float32) * (scale * 1000.0))
+    return np.clip(mm, 0, 65535).astype(np.uint16)

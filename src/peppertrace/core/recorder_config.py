@@ -72,11 +72,17 @@ SCHEMA = {
 
 def load(path):
     """Load and check config/demonstration_recorder.yaml; nested sections checked too."""
-    cfg = load_config(path, SCHEMA)
+    return from_dict(load_config(path, SCHEMA), path)
+
+
+def from_dict(cfg, source):
+    """Check a whole config (the file's, with launch overrides put in) against the schemas."""
+    cfg = check_config(cfg, SCHEMA, source=str(source))
     for key, schema in (("data_logger", DATA_LOGGER), ("replay", REPLAY), ("inputs", INPUTS)):
-        cfg[key] = check_config(cfg[key], schema, source=f"{path}: {key}")
+        cfg[key] = check_config(cfg[key], schema, source=f"{source}: {key}")
     cfg["data_logger"]["data_dir"] = os.path.expanduser(cfg["data_logger"]["data_dir"])
     return cfg
 
 
-__all__ = ["SCHEMA", "DATA_LOGGER", "REPLAY", "INPUTS", "load", "ConfigError", "REQUIRED"]
+__all__ = ["SCHEMA", "DATA_LOGGER", "REPLAY", "INPUTS", "load", "from_dict", "ConfigError",
+           "REQUIRED"]

@@ -46,3 +46,40 @@ def color_intrinsics(profile):
     import pyrealsense2 as rs
     i = profile.get_stream(rs.stream.color).as_video_stream_profile().get_intrinsics()
     return Intrinsics(i.fx, i.fy, i.ppx, i.ppy), (i.width, i.height)
+
+
+class RealSenseStream:
+    """Live colour and depth (aligned to colour when `align`) from the connected camera.
+
+    `next_frame()` is (bgr, depth in uint16 mm, colour Intrinsics), or None when the camera
+    gave nothing within a second. Use it as a context manager: leaving stops the pipeline.
+    """
+
+    def __init__(self, width, height, fps, align=True):
+        import pyrealsense2 as rs
+        self._rs = rs
+        self.pipe, profile = start_pipeline(width, height, fps, depth=True)
+        self.intrinsics, self.size = color_intrinsics(profile)
+        self.scale = float(profile.get_device().first_depth_sensor().get_depth_scale())
+        self.aligner = rs.align(rs.stream.color) if align else None
+
+    def next_frame(self):
+        import numpy as np
+
+        from peppertrace.core.depth import depth_in_millimetres
+        ok, frames = self.pipe.try_wait_for_frames(1000)
+        if not ok:
+            return None
+        if self.aligner is not None:
+            frames = self.aligner.process(frames)
+        c, d = frames.get_color_frame(), frames.get_depth_frame()
+        if not c or not d:
+            return None
+        return (np.asanyarray(c.get_data()),
+                depth_in_millimetres(np.asanyarray(d.get_data()), self.scale), self.intrinsics)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.pipe.stop()

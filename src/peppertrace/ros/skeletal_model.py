@@ -18,7 +18,6 @@ service (the statechart's Demonstrating state calls it), or from start with
 import json
 import threading
 import time
-from pathlib import Path
 
 import cv2
 import rospy
@@ -34,7 +33,6 @@ from .images import ImageProblem, bgr_message, color_pixels, depth_pixels
 from .messages import ArmCommandMessages
 
 COMPONENT = "Skeletal Model"
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
 
 def parse_filter_command(text):

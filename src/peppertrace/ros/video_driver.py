@@ -12,31 +12,10 @@ the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherw
 """
 import time
 
-import numpy as np
-from sensor_msgs.msg import CameraInfo, Image
+import rospy
 
-from ..core.depth import scale_intrinsics
-
-
-def camera_info_msg(intr, width, height, stamp, frame_id):
-    info = CameraInfo()
-    info.header.stamp = stamp
-    info.header.frame_id = frame_id
-    info.width, info.height = width, height
-    info.distortion_model = "plumb_bob"
-    info.D = [0.0] * 5
-    info.K = [intr.fx, 0.0, intr.cx, 0.0, intr.fy, intr.cy, 0.0, 0.0, 1.0]
-    info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-    info.P = [intr.fx, 0.0, intr.cx, 0.0, 0.0, intr.fy, intr.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
-    return info
-
-
-def depth_in_millimetres(depth, scale):
-    """Raw depth units -> uint16 millimetres (what realsense2_camera publishes)."""
-    if abs(scale - 0.001) < 1e-9:
-        return depth.astype(np.uint16, copy=False)
-    mm = np.rint(depth.astype(np.float32) * (scale * 1000.0))
-    return np.clip(mm, 0, 65535).astype(np.uint16)
+from ..core.depth import depth_in_millimetres, scale_intrinsics
+from ..io.sources import SourceError, open_source
 
 
 def resize_frame(frame, width):
@@ -99,3 +78,51 @@ def play(source, publish, fps=None, stop=lambda: False):
         publish(frame)
         n += 1
     return n
+
+
+def publish_frame(camera, frame):
+    """A source frame on the camera's topics, stamped now (like a live camera's frame)."""
+    depth = (None if frame.depth is None
+             else depth_in_millimetres(frame.depth, frame.depth_scale))
+    camera.publish(frame.bgr, depth, frame.intrinsics)
+
+
+def run(camera, path, fps=None, loop=False, max_frames=None, width=0):
+    """Play `path` on `camera` (a CameraPublisher) until done or shutdown; the exit status.
+
+    Looping plays from the frames kept in memory when they fit (FrameCache), else from the
+    file again.
+    """
+    total = 0
+    cache = None
+    while not rospy.is_shutdown():
+        if cache is not None and cache.usable:
+            total += play(cache, lambda f: publish_frame(camera, f), fps, rospy.is_shutdown)
+            continue
+        try:
+            source = open_source(path, fps=fps, max_frames=max_frames)
+        except SourceError as exc:
+            rospy.logfatal(f"video_driver: {exc}")
+            return 1
+        with source:
+            if total == 0:
+                mode = "depth" if source.has_depth else "no depth: world landmarks"
+                rospy.loginfo(f"video_driver: playing {source.describe()} ({mode})"
+                              + (f", scaled to {width} px wide" if width else ""))
+            if loop and cache is None:
+                cache = FrameCache(source.fps)
+            keep = cache.keep if cache is not None and not cache.full else (lambda f: None)
+
+            def resized(frame):
+                frame = resize_frame(frame, width)
+                keep(frame)
+                publish_frame(camera, frame)
+            try:
+                total += play(source, resized, fps, rospy.is_shutdown)
+            except SourceError as exc:
+                rospy.logerr(f"video_driver: {exc}")
+                return 1
+        if not loop:
+            break
+    rospy.loginfo(f"video_driver: finished {path} ({total} frames)")
+    return 0

@@ -1,39 +1,25 @@
 """demonstration_gui node: the PyQt5 control window (spec 4.5, 5.4).
 
 Private parameters: ~config (YAML path; default the package's config/demonstration_gui.yaml),
-~robot_ip, ~robot_port, ~data_dir (override the file when not empty),
+~robot_ip, ~robot_port, ~data_dir (override the file when not empty; ros/params.py),
 ~unit_test (run the spec's simulated button sequence, then exit), ~step_s (seconds a step).
 """
 import sys
-from pathlib import Path
 
 import rospy
 
 from peppertrace.gui.config import OVERRIDES, ConfigError, apply_overrides, load_gui_config
-
-DEFAULT_CONFIG = Path(__file__).resolve().parents[4] / "config" / "demonstration_gui.yaml"
-
-
-def default_config_path():
-    if DEFAULT_CONFIG.is_file():
-        return str(DEFAULT_CONFIG)
-    try:  # installed by catkin: the config lives in the package's share folder
-        import rospkg
-        return str(Path(rospkg.RosPack().get_path("peppertrace")) / "config"
-                   / "demonstration_gui.yaml")
-    except Exception:  # rospkg raises its own errors; the defaults still make a usable GUI
-        return None
+from peppertrace.ros import params
 
 
 def main(argv=None):
     rospy.myargv(argv if argv is not None else sys.argv)
     # Qt owns SIGINT (app.run), so rospy must not install its own handler.
     rospy.init_node("demonstration_gui", disable_signals=True)
-    path = rospy.get_param("~config", default_config_path())
     try:
-        config = load_gui_config(path)
-        config = apply_overrides(config, "parameter",
-                                 **{k: rospy.get_param("~" + k, "") for k in OVERRIDES})
+        _, config = params.node_config(
+            load_gui_config, params.default_file("demonstration_gui.yaml"), OVERRIDES,
+            apply=lambda cfg, given, _source: apply_overrides(cfg, "parameter", **given))
     except ConfigError as exc:
         rospy.logfatal(str(exc))
         return 2

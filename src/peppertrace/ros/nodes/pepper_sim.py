@@ -1,19 +1,25 @@
-"""pepper_sim node executable: parameters, then the simulated Pepper (peppertrace.ros.pepper_sim).
-
+"""pepper_sim node executable: its parameters (ros/params.py), then the simulated Pepper
+(peppertrace.ros.pepper_sim). pepper_sim.launch loads config/pepper_sim.yaml into the node's
+private namespace (rosparam load), so every private parameter is a config key.
 """
 import sys
 
 import rospy
 
 from peppertrace.core.robot_config import pepper_sim_config
+from peppertrace.ros import params
 from peppertrace.ros.pepper_sim import PepperSim
+
+WHERE = "pepper_sim's parameters (config/pepper_sim.yaml)"
 
 
 def main(argv=None):
     rospy.init_node("pepper_sim", argv=argv)
     try:
-        cfg = pepper_sim_config(rospy.get_param("~", {}), where="pepper_sim's parameters "
-                                "(config/pepper_sim.yaml)")
+        _, cfg = params.node_config(lambda _path: pepper_sim_config({}, where=WHERE),
+                                    overrides=params.ALL_PRIVATE,
+                                    apply=lambda _cfg, given, _source: pepper_sim_config(
+                                        given, where=WHERE))
     except ValueError as exc:
         rospy.logfatal("pepper_sim cannot start: %s", exc)
         return 2

@@ -1,38 +1,24 @@
-"""skeletal_model node executable: config from file and private parameters, then the node's loop
-(peppertrace.ros.skeletal_model).
+"""skeletal_model node executable: config (ros/params.py), then the node's loop
+(peppertrace.ros.skeletal_model). Every key of config/skeletal_model.yaml can be overridden
+by a private parameter of the same name.
 """
 import sys
 
 import rospy
 
 from peppertrace.core import skeletal_config
-from peppertrace.core.config import ConfigError, check_config
-from peppertrace.ros.skeletal_model import DEFAULT_CONFIG, SkeletalModelNode
-
-
-def load_node_config(path, overrides):
-    """The file's config with private-parameter overrides, checked as one."""
-    cfg = skeletal_config.load(path)
-    if overrides:
-        cfg = check_config({**cfg, **overrides}, skeletal_config.SCHEMA,
-                           source=f"{path} with ROS parameters {sorted(overrides)}")
-        cfg = skeletal_config.from_dict(cfg, source=str(path))
-    return cfg
-
-
-def private_overrides():
-    out = {}
-    for key in skeletal_config.SCHEMA:
-        if rospy.has_param("~" + key):
-            out[key] = rospy.get_param("~" + key)
-    return out
+from peppertrace.core.config import ConfigError
+from peppertrace.ros import params
+from peppertrace.ros.skeletal_model import SkeletalModelNode
 
 
 def main(argv=None):
     rospy.init_node("skeletal_model")
-    path = rospy.get_param("~config", str(DEFAULT_CONFIG))
     try:
-        cfg = load_node_config(path, private_overrides())
+        path, cfg = params.node_config(
+            skeletal_config.load, params.default_file("skeletal_model.yaml"),
+            overrides=skeletal_config.SCHEMA,
+            apply=lambda cfg, given, source: skeletal_config.from_dict({**cfg, **given}, source))
     except ConfigError as exc:
         rospy.logfatal(str(exc))
         return 2

@@ -12,21 +12,12 @@ import sys
 import cv2
 import numpy as np
 import rospy
-from cv_bridge import CvBridge
-from sensor_msgs.msg import CameraInfo, Image
 
-from peppertrace.core.depth import Intrinsics
-from peppertrace.ros.video_driver import camera_info_msg
 from peppertrace.core import topics
+from peppertrace.core.depth import Intrinsics
+from peppertrace.ros.camera_publisher import CameraPublisher
 
 DEFAULT_IMAGE = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg"
-
-
-def camera_info(width, height, stamp, frame_id):
-    # A plausible RealSense-like focal length for any resolution: 0.7 x width.
-    f = 0.7 * width
-    return camera_info_msg(Intrinsics(f, f, width / 2, height / 2), width, height, stamp,
-                           frame_id)
 
 
 def main():
@@ -35,9 +26,6 @@ def main():
     depth_m = float(rospy.get_param("~depth_m", 2.5))
     count = int(rospy.get_param("~count", 5))
     period = float(rospy.get_param("~period", 1.0))
-    color_topic = rospy.get_param("~color_topic", topics.COLOR_IMAGE)
-    depth_topic = rospy.get_param("~depth_topic", topics.DEPTH_IMAGE)
-    info_topic = rospy.get_param("~info_topic", topics.CAMERA_INFO)
     bgr = cv2.imread(path)
     if bgr is None:
         rospy.logfatal(f"stub camera: cannot read image {path!r}: give an existing photo as "
@@ -45,17 +33,16 @@ def main():
         return 1
     h, w = bgr.shape[:2]
     depth = np.full((h, w), int(round(depth_m * 1000)), np.uint16)
-    bridge = CvBridge()
-    pub_c = rospy.Publisher(color_topic, Image, queue_size=2)
-    pub_d = rospy.Publisher(depth_topic, Image, queue_size=2)
-    pub_i = rospy.Publisher(info_topic, CameraInfo, queue_size=2, latch=True)
-    deadline = rospy.get_time() + float(rospy.get_param("~wait_s", 60.0))
-    while not rospy.is_shutdown() and (pub_c.get_num_connections() == 0
-                                       or pub_d.get_num_connections() == 0):
-        if rospy.get_time() > deadline:
-            rospy.logerr("stub camera: nobody subscribed to the image topics; giving up")
-            return 1
-        rospy.sleep(0.1)
+    # A plausible RealSense-like focal length for any resolution: 0.7 x width.
+    intr = Intrinsics(0.7 * w, 0.7 * w, w / 2, h / 2)
+    camera = CameraPublisher(rospy.get_param("~color_topic", topics.COLOR_IMAGE),
+                             rospy.get_param("~depth_topic", topics.DEPTH_IMAGE),
+                             rospy.get_param("~info_topic", topics.CAMERA_INFO), latch_info=True)
+    wait_s = float(rospy.get_param("~wait_s", 60.0))
+    deadline = rospy.get_time() + wait_s
+    if not camera.wait_for_subscribers(wait_s, depth_too=True):
+        rospy.logerr("stub camera: nobody subscribed to the image topics; giving up")
+        return 1
     rospy.sleep(0.3)  # let the subscriber finish connecting both topics
     if rospy.get_param("~wait_for_go", False):
         # A test first connects to the skeletal model's outputs, then sets ~go.
@@ -67,15 +54,7 @@ def main():
     for i in range(count):
         if rospy.is_shutdown():
             break
-        stamp = rospy.Time.now()
-        cmsg = bridge.cv2_to_imgmsg(bgr, "bgr8")
-        dmsg = bridge.cv2_to_imgmsg(depth, "16UC1")
-        for m in (cmsg, dmsg):
-            m.header.stamp = stamp
-            m.header.frame_id = "camera_color_optical_frame"
-        pub_i.publish(camera_info(w, h, stamp, "camera_color_optical_frame"))
-        pub_c.publish(cmsg)
-        pub_d.publish(dmsg)
+        camera.publish(bgr, depth, intr)
         rospy.loginfo(f"stub camera: published image pair {i + 1}/{count} ({w}x{h}, "
                       f"depth plane {depth_m} m)")
         rospy.sleep(period)
