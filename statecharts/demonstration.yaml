@@ -114,12 +114,8 @@ states:
     parallel:
       - name: Logger
         initial: NotRecording
-        on_enter: enter_logger
-        on_exit: exit_logger
         children:
           - name: NotRecording
-            on_enter: enter_not_recording
-            on_exit: exit_not_recording
           - name: Recording
             on_enter: begin_recording
             on_exit: end_recording
@@ -141,12 +137,8 @@ states:
 
       - name: Player
         initial: Stopped
-        on_enter: enter_player
-        on_exit: exit_player
         children:
           - name: Stopped
-            on_enter: enter_stopped
-            on_exit: exit_stopped
           - name: Replaying
             on_enter: begin_replay
             on_exit: end_replay
@@ -164,23 +156,17 @@ states:
 
       - name: Robot
         initial: Disconnected
-        on_enter: enter_robot
-        on_exit: exit_robot
         children:
           - name: Disconnected
             on_enter: enter_disconnected
-            on_exit: exit_disconnected
           - name: Connecting
             on_enter: start_connecting
-            on_exit: exit_connecting
           - name: Connected
             initial: Idle
             on_enter: enter_connected
             on_exit: disconnect_robot
             children:
               - name: Idle
-                on_enter: enter_idle
-                on_exit: exit_idle
               - name: Demonstrating
                 initial: PersonLost
                 on_enter: enable_skeletal_model
@@ -188,10 +174,8 @@ states:
                 children:
                   - name: PersonLost
                     on_enter: enter_person_lost
-                    on_exit: exit_person_lost
                   - name: Tracking
                     on_enter: enter_tracking
-                    on_exit: exit_tracking
                   - name: CameraLost
                     on_enter: enter_camera_lost
                     on_exit: exit_camera_lost

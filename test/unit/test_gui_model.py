@@ -277,7 +277,7 @@ def test_log_levels():
 
 
 def test_demos_in_the_libraries_format(tmp_path):
-    """/peppertrace/demos as core.recordings makes it (the recorder's RosDemoLibrary with
+    """/peppertrace/demos as core.recordings makes it (the recorder's RosRecordingsLibrary with
     rosbag's index replaced by `info_of`)."""
     for name in ("demo_1_joint_states.bag", "demo_1_peppertrace_joint_angles.bag",
                  "demo_1_pepper_dcm_LeftArm_controller_command.bag",

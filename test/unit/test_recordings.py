@@ -1,4 +1,4 @@
-"""Demo library: naming, numbering, listing, and never touching files outside data_dir."""
+"""Recordings library: naming, numbering, listing, and never touching files outside data_dir."""
 import os
 
 import pytest

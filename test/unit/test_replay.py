@@ -8,7 +8,8 @@ from hypothesis import given, settings, strategies as st
 from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
                                      REST_POSTURE, RIGHT_ARM_JOINTS)
 from peppertrace.core.replay import (joint_states_to_arm_trajectories, lead_in, lead_in_for_arms,
-                                     min_jerk, min_jerk_duration, sanitise)
+                                     lead_in_duration, sanitise)
+from peppertrace.core.trajectory import minimum_jerk
 
 VMAX_L = np.array([MAX_VELOCITY[j] for j in LEFT_ARM_JOINTS])
 LO_L = np.array([JOINT_LIMITS[j][0] for j in LEFT_ARM_JOINTS])
@@ -17,10 +18,10 @@ HI_L = np.array([JOINT_LIMITS[j][1] for j in LEFT_ARM_JOINTS])
 
 def test_min_jerk_ends_and_middle():
     q0, q1 = np.zeros(2), np.array([1.0, -2.0])
-    assert np.allclose(min_jerk(q0, q1, 2.0, 0.0), q0)
-    assert np.allclose(min_jerk(q0, q1, 2.0, 2.0), q1)
-    assert np.allclose(min_jerk(q0, q1, 2.0, 1.0), (q0 + q1) / 2)
-    assert np.allclose(min_jerk(q0, q1, 2.0, 5.0), q1)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 0.0), q0)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 2.0), q1)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 1.0), (q0 + q1) / 2)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 5.0), q1)
 
 
 poses = st.lists(st.floats(0, 1), min_size=5, max_size=5).map(
@@ -30,7 +31,7 @@ poses = st.lists(st.floats(0, 1), min_size=5, max_size=5).map(
 @settings(max_examples=60, deadline=None)
 @given(poses, poses, st.sampled_from([0.1, 0.25, 0.5]), st.sampled_from([20.0, 50.0, 100.0]))
 def test_lead_in_starts_at_current_pose_and_stays_under_speed(q_now, q_first, fraction, rate):
-    T = min_jerk_duration(q_now, q_first, fraction, LEFT_ARM_JOINTS)
+    T = lead_in_duration(q_now, q_first, fraction, LEFT_ARM_JOINTS)
     times, qs = lead_in(q_now, q_first, T, rate)
     assert np.allclose(qs[-1], q_first) and times[-1] == pytest.approx(T)
     path = np.vstack([q_now, qs])
@@ -42,12 +43,12 @@ def test_lead_in_starts_at_current_pose_and_stays_under_speed(q_now, q_first, fr
 
 def test_duration_has_a_minimum_and_grows_with_distance():
     q = np.zeros(5)
-    assert min_jerk_duration(q, q, 0.2, LEFT_ARM_JOINTS) == 0.5
+    assert lead_in_duration(q, q, 0.2, LEFT_ARM_JOINTS) == 0.5
     far = q.copy()
     far[0] = 2.0
-    assert min_jerk_duration(q, far, 0.2, LEFT_ARM_JOINTS) == pytest.approx(1.875 * 2 / (7.34 * 0.2))
+    assert lead_in_duration(q, far, 0.2, LEFT_ARM_JOINTS) == pytest.approx(1.875 * 2 / (7.34 * 0.2))
     with pytest.raises(ValueError):
-        min_jerk_duration(q, far, 0.0)
+        lead_in_duration(q, far, 0.0)
 
 
 def test_both_arms_arrive_together():

@@ -3,7 +3,7 @@
 - state and log lines: the real statechart (`DemonstrationModel`) with the in-memory
   components, driven to Connected / Demonstrating (Tracking) / Recording;
 - the demo library: real bags written with rosbag and listed by the recorder's own
-  `RosDemoLibrary` (the /peppertrace/demos format);
+  `RosRecordingsLibrary` (the /peppertrace/demos format);
 - the camera feed: real MediaPipe Pose on a real photo, drawn like the skeletal model does;
 - the joint angles: the benchmark's waving gesture, measured 0.15 s behind the commands.
 
@@ -68,7 +68,7 @@ def write_demo_bags(data_dir, start=1736154720.0):
 
     from peppertrace.core.recordings import bag_paths
     from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
-    from peppertrace.ros.recordings import RosDemoLibrary
+    from peppertrace.ros.recordings import RosRecordingsLibrary
 
     topics = [DEFAULT_TOPICS[r] for k in ("estimated_angles", "measured_angles")
               for r in KINDS[k]]
@@ -89,7 +89,7 @@ def write_demo_bags(data_dir, start=1736154720.0):
         active = Path(str(path) + ".active")
         active.write_bytes(b"")
         os.utime(active, (t0, t0))
-    return json.dumps(RosDemoLibrary(root).list(), sort_keys=True, default=str)
+    return json.dumps(RosRecordingsLibrary(root).list(), sort_keys=True, default=str)
 
 
 def feed_image(photo=PHOTO):

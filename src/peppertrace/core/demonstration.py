@@ -6,14 +6,11 @@ The chart decides *when* (which trigger is allowed in which state); this model d
 action is shown to the user and turned into the chart's failure event, queued on the machine
 so it is taken right after the current transition.
 """
-import logging
 from pathlib import Path
 
 from .interfaces import InterfaceError
 from .statechart.engine import Statechart
 from .statechart.loader import load_chart
-
-log = logging.getLogger(__name__)
 
 ROBOT, LOGGER, PLAYER, SKELETAL, RECORDER = (
     "Robot", "Data Logger", "Player", "Skeletal Model", "Demo Recorder")
@@ -82,17 +79,6 @@ class DemonstrationModel:
         self.info(RECORDER, "Session ended")
 
     # --- Logger region --------------------------------------------------------------------
-    def enter_logger(self, **_):
-        log.debug("logger region entered")
-
-    def exit_logger(self, **_):
-        log.debug("logger region left")
-
-    def enter_not_recording(self, **_):
-        log.debug("not recording")
-
-    def exit_not_recording(self, **_):
-        log.debug("leaving not recording")
 
     def select_topics(self, selection=(), probe=False, **_):
         if probe:
@@ -162,17 +148,6 @@ class DemonstrationModel:
         self.display.demos(self.library.list())
 
     # --- Player region --------------------------------------------------------------------
-    def enter_player(self, **_):
-        log.debug("player region entered")
-
-    def exit_player(self, **_):
-        log.debug("player region left")
-
-    def enter_stopped(self, **_):
-        log.debug("player stopped")
-
-    def exit_stopped(self, **_):
-        log.debug("leaving player stopped")
 
     def _check_replay(self, recording):
         if recording.commands_arms:
@@ -229,11 +204,6 @@ class DemonstrationModel:
         self.replaying = None
 
     # --- Robot region ---------------------------------------------------------------------
-    def enter_robot(self, **_):
-        log.debug("robot region entered")
-
-    def exit_robot(self, **_):
-        log.debug("robot region left")
 
     def enter_disconnected(self, reason=None, **_):
         if reason:
@@ -241,18 +211,12 @@ class DemonstrationModel:
         elif self.chart is not None:
             self.info(ROBOT, "Disconnected")
 
-    def exit_disconnected(self, **_):
-        log.debug("leaving disconnected")
-
     def start_connecting(self, ip=None, port=None, **_):
         self.info(ROBOT, f"Connecting to the robot at {ip}:{port} ...")
         try:
             self.robot.connect(ip, port)
         except InterfaceError as exc:
             self.trigger("connection_failed", reason=str(exc))
-
-    def exit_connecting(self, **_):
-        log.debug("leaving connecting")
 
     def enter_connected(self, **_):
         self.info(ROBOT, "Connected: START_DEMONSTRATE to imitate, START_REPLAY to replay")
@@ -262,12 +226,6 @@ class DemonstrationModel:
             self.robot.disconnect()
         except InterfaceError as exc:
             self.error(ROBOT, str(exc))
-
-    def enter_idle(self, **_):
-        log.debug("robot idle")
-
-    def exit_idle(self, **_):
-        log.debug("leaving idle")
 
     def demonstration_allowed(self, **_):
         if self.replaying_arms():
@@ -301,14 +259,8 @@ class DemonstrationModel:
     def enter_person_lost(self, **_):
         self.warn(SKELETAL, "No person in view: the arms hold their last pose")
 
-    def exit_person_lost(self, **_):
-        log.debug("leaving person lost")
-
     def enter_tracking(self, **_):
         self.info(SKELETAL, "Person found: tracking")
-
-    def exit_tracking(self, **_):
-        log.debug("leaving tracking")
 
     def enter_camera_lost(self, **_):
         self.error(SKELETAL, "Camera frames stopped: the arms hold their pose until frames return")

@@ -128,7 +128,7 @@ class InformationDisplay(Component):
         """The demo library changed or was asked for (LIST_DEMOS): a list of dicts."""
 
 
-class DemoLibrary(ABC):
+class RecordingsLibrary(ABC):
     """The recordings under data_dir: list, delete, rename (names checked, nothing outside)."""
 
     @abstractmethod

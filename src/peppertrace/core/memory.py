@@ -135,7 +135,7 @@ class MemoryDisplay(interfaces.InformationDisplay):
         return self.messages[-1] if self.messages else None
 
 
-class MemoryLibrary(interfaces.DemoLibrary):
+class MemoryLibrary(interfaces.RecordingsLibrary):
     def __init__(self, demos=None):
         self.demos = dict(demos or {})
 

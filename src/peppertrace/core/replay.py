@@ -36,14 +36,9 @@ class Recording:
         return str(self.paths[0]) if len(self.paths) == 1 else self.name
 
 
-def min_jerk(q0, q1, T, t):
-    """Position at time t of the minimum-jerk motion from q0 (t=0) to q1 (t=T), at rest at both."""
-    return minimum_jerk(q0, q1, T, t)
-
-
-def min_jerk_duration(q0, q1, speed_fraction, joints=None, min_duration=0.5):
-    """Shortest duration, at least `min_duration`, keeping every joint of `joints` under
-    speed_fraction of its maximum speed (unit speeds when no joints are named)."""
+def lead_in_duration(q0, q1, speed_fraction, joints=None, min_duration=0.5):
+    """The lead-in's duration: trajectory.min_jerk_duration over `joints`' maximum speeds
+    (unit speeds when no joints are named), at least `min_duration`."""
     vmax = [MAX_VELOCITY[j] for j in joints] if joints else np.ones(np.shape(q0))
     return max(min_duration, trajectory_duration(q0, q1, speed_fraction, max_velocity=vmax))
 
@@ -64,7 +59,7 @@ def lead_in_for_arms(q_now, q_first, speed_fraction, rate_hz, min_duration=0.5):
 
     `q_now` and `q_first` map arm -> 5-vector; returns (times, {arm: (n, 5) positions}).
     """
-    duration = max(min_jerk_duration(q_now[a], q_first[a], speed_fraction, ARMS[a], min_duration)
+    duration = max(lead_in_duration(q_now[a], q_first[a], speed_fraction, ARMS[a], min_duration)
                    for a in q_first)
     samples = {}
     times = None

@@ -11,7 +11,7 @@ from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QGridLayout, QGroupBox, QH
 
 from peppertrace.gui import model
 from peppertrace.gui.plots import JointPlots
-from peppertrace.gui.recordings import DemoLibrary
+from peppertrace.gui.recordings import RecordingsPanel
 from peppertrace.gui.stick_figure import StickFigure
 from peppertrace.gui.widgets import FeedView, LogView, StatusLight
 from peppertrace.io.inputs.keyboard import KeyBindings
@@ -209,7 +209,7 @@ def middle_column(w):
 def right_column(w):
     """Live plots over the recordings library."""
     w.plots = JointPlots(w.config["plot_window_s"], w.config["limit_margin_rad"])
-    w.library = DemoLibrary()
+    w.library = RecordingsPanel()
     w.library.setObjectName("library")
     lib = w.library
     for push, key, text, command in (
@@ -228,7 +228,7 @@ def right_column(w):
         push.setObjectName(key)
         extra = None if command == "LIST_DEMOS" else w._need_selection
         w._gated.append((push, command, text, extra))
-    library_box = QGroupBox("Demo library")
+    library_box = QGroupBox("Recordings")
     QVBoxLayout(library_box).addWidget(w.library)
     right = QSplitter(Qt.Vertical)
     right.addWidget(w.plots)

@@ -13,7 +13,7 @@ from PyQt5.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QInput
 from peppertrace.gui import model
 
 
-class DemoLibrary(QWidget):
+class RecordingsPanel(QWidget):
     command = pyqtSignal(str)
     #: the selected row changed (the window re-evaluates which buttons are enabled)
     selection_changed = pyqtSignal()

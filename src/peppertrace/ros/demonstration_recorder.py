@@ -24,7 +24,7 @@ class DemonstrationRecorder:
     def __init__(self, cfg, config_path, robot=None):
         from peppertrace.io.inputs import make_input_handlers
         from peppertrace.ros.data_logger import RosbagDataLogger
-        from peppertrace.ros.recordings import RosDemoLibrary
+        from peppertrace.ros.recordings import RosRecordingsLibrary
         from peppertrace.ros.information_display import RosInformationDisplay
         from peppertrace.ros.player import BagPlayer
         from peppertrace.ros.robot import make_robot_handler
@@ -45,7 +45,7 @@ class DemonstrationRecorder:
                                                cfg["color_image_topic"],
                                                cfg["skeletal_model_events_topic"],
                                                frame_timeout_s=cfg["frame_timeout_s"])
-        self.library = RosDemoLibrary(dl["data_dir"])
+        self.library = RosRecordingsLibrary(dl["data_dir"])
         self.chart = DemonstrationModel.start(self.robot, self.logger, self.player,
                                               self.skeletal, self.display, library=self.library,
                                               path=demonstration_chart())

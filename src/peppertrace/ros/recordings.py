@@ -2,11 +2,11 @@
 from pathlib import Path
 
 from peppertrace.core import recordings as lib
-from peppertrace.core.interfaces import DemoLibrary
+from peppertrace.core.interfaces import RecordingsLibrary
 from peppertrace.ros.bag_info import bag_summary
 
 
-class RosDemoLibrary(DemoLibrary):
+class RosRecordingsLibrary(RecordingsLibrary):
     def __init__(self, data_dir):
         self.data_dir = Path(data_dir).expanduser()
 

@@ -15,10 +15,6 @@ from .loader import SEPARATOR
 SOURCE_MARK = "peppertrace-dot-sha256"
 
 
-def _leaf(full):
-    return full.rsplit(SEPARATOR, 1)[-1]
-
-
 def _edge_label(t):
     parts = [t.trigger]
     if t.conditions:
@@ -116,8 +112,10 @@ def to_dot(chart):
                 label = state["name"]
                 cbs = [f"{k.replace('on_', '')}/ {state[k]}" for k in ("on_enter", "on_exit")
                        if state.get(k)]
-                out.append(f'{pad}{node_id(full)} [label=<<b>{label}</b><br/>'
-                           f'<font point-size="8">{"<br/>".join(cbs)}</font>>];')
+                # A state without callbacks is just its name (an empty <font> is no DOT).
+                extra = (f'<br/><font point-size="8">{"<br/>".join(cbs)}</font>' if cbs
+                         else "")
+                out.append(f'{pad}{node_id(full)} [label=<<b>{label}</b>{extra}>];')
 
     emit(chart.states, [], 1)
     for s, d, labels in _edges(chart.transitions):
