@@ -112,6 +112,7 @@ def _node_messages(rospy, cfg, results):
         _wait(lambda: len(got) >= expected, f"{expected} messages")
     finally:
         node.shutdown()
+        node.srv.shutdown()
         for s in subs + [color, depth, node.sub_info, node.sub_cmd, node.sub_color,
                          node.sub_depth]:
             s.unregister()
