@@ -95,3 +95,14 @@ def test_threads_never_above_affinity():
     assert skeletal_config.resolve_threads(usable + 5) == usable
     assert skeletal_config.resolve_threads(1) == 1
     assert check_config({}, {"a": (int, 1, "x")}) == {"a": 1}
+
+
+def test_camera_node_parameters_are_checked_like_any_config():
+    from peppertrace.core import camera_config, topics
+
+    p = camera_config.params(camera_config.VIDEO_DRIVER, {"path": "v.mp4", "fps": 30}, "test")
+    assert p["fps"] == 30 and p["width"] == 0 and p["color_topic"] == topics.COLOR_IMAGE
+    with pytest.raises(ConfigError, match="width.*not a frame width"):
+        camera_config.params(camera_config.VIDEO_DRIVER, {"width": 8}, "video_driver")
+    with pytest.raises(ConfigError, match="cuont"):
+        camera_config.params(camera_config.STUB_CAMERA, {"cuont": 3}, "stub camera")

@@ -23,7 +23,7 @@ or mistyped key stops the node with a message naming the file, the key and the f
 
 
 def _sections():
-    from peppertrace.core import recorder_config, robot_config, skeletal_config
+    from peppertrace.core import camera_config, recorder_config, robot_config, skeletal_config
     from peppertrace.gui import config as gui_config
 
     return [
@@ -36,6 +36,8 @@ def _sections():
         ("config/robot.yaml: sim, pepper and any other robot's section", robot_config.HANDLER_SCHEMA),
         ("config/pepper_sim.yaml (pepper_sim node)", robot_config.PEPPER_SIM_SCHEMA),
         ("config/demonstration_gui.yaml (demonstration_gui node)", gui_config.SCHEMA),
+        ("video_driver node: private parameters (no file)", camera_config.VIDEO_DRIVER),
+        ("stub_camera node: private parameters (no file)", camera_config.STUB_CAMERA),
     ]
 
 

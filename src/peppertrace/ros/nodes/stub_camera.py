@@ -13,38 +13,43 @@ import cv2
 import numpy as np
 import rospy
 
-from peppertrace.core import topics
+from peppertrace.core import camera_config
+from peppertrace.core.config import ConfigError
 from peppertrace.core.depth import Intrinsics
+from peppertrace.ros import params
 from peppertrace.ros.camera_publisher import CameraPublisher
 
-DEFAULT_IMAGE = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg"
+SCHEMA = camera_config.STUB_CAMERA
 
 
 def main():
     rospy.init_node("stub_camera")
-    path = rospy.get_param("~image", DEFAULT_IMAGE)
-    depth_m = float(rospy.get_param("~depth_m", 2.5))
-    count = int(rospy.get_param("~count", 5))
-    period = float(rospy.get_param("~period", 1.0))
+    try:
+        _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
+                                  overrides=SCHEMA, apply=lambda _cfg, given, source:
+                                  camera_config.params(SCHEMA, given, f"stub camera: {source}"))
+    except ConfigError as exc:
+        rospy.logfatal(str(exc))
+        return 1
+    path, depth_m, count, period = p["image"], p["depth_m"], p["count"], p["period"]
     bgr = cv2.imread(path)
     if bgr is None:
         rospy.logfatal(f"stub camera: cannot read image {path!r}: give an existing photo as "
-                       f"~image (opencv-doc installs {DEFAULT_IMAGE})")
+                       f"~image (opencv-doc installs {camera_config.DEFAULT_PHOTO})")
         return 1
     h, w = bgr.shape[:2]
     depth = np.full((h, w), int(round(depth_m * 1000)), np.uint16)
     # A plausible RealSense-like focal length for any resolution: 0.7 x width.
     intr = Intrinsics(0.7 * w, 0.7 * w, w / 2, h / 2)
-    camera = CameraPublisher(rospy.get_param("~color_topic", topics.COLOR_IMAGE),
-                             rospy.get_param("~depth_topic", topics.DEPTH_IMAGE),
-                             rospy.get_param("~info_topic", topics.CAMERA_INFO), latch_info=True)
-    wait_s = float(rospy.get_param("~wait_s", 60.0))
+    camera = CameraPublisher(p["color_topic"], p["depth_topic"], p["info_topic"],
+                             latch_info=True)
+    wait_s = p["wait_s"]
     deadline = rospy.get_time() + wait_s
     if not camera.wait_for_subscribers(wait_s, depth_too=True):
         rospy.logerr("stub camera: nobody subscribed to the image topics; giving up")
         return 1
     rospy.sleep(0.3)  # let the subscriber finish connecting both topics
-    if rospy.get_param("~wait_for_go", False):
+    if p["wait_for_go"]:
         # A test first connects to the skeletal model's outputs, then sets ~go.
         while not rospy.is_shutdown() and not rospy.get_param("~go", False):
             if rospy.get_time() > deadline:

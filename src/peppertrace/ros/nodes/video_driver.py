@@ -1,38 +1,37 @@
-"""video_driver node executable: its parameters, then playback on the camera's topics
-(peppertrace.ros.video_driver; parameters listed there).
+"""video_driver node executable: its parameters (core/camera_config.VIDEO_DRIVER, through
+ros/params.py), then playback on the camera's topics (peppertrace.ros.video_driver).
 """
 import sys
 import time
 
 import rospy
 
-from peppertrace.core import topics
-from peppertrace.ros import video_driver
-from peppertrace.ros.camera_publisher import FRAME_ID, CameraPublisher
+from peppertrace.core import camera_config
+from peppertrace.core.config import ConfigError
+from peppertrace.ros import params, video_driver
+from peppertrace.ros.camera_publisher import CameraPublisher
+
+SCHEMA = camera_config.VIDEO_DRIVER
 
 
 def main():
     rospy.init_node("video_driver")
-    path = rospy.get_param("~path", "")
-    width = int(rospy.get_param("~width", 0))
-    if width < 0 or 0 < width < 16:
-        rospy.logfatal(f"video_driver: ~width {width} is not a frame width: use 0 (as recorded) "
-                       "or at least 16 pixels")
+    try:
+        _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
+                                  overrides=SCHEMA, apply=lambda _cfg, given, source:
+                                  camera_config.params(SCHEMA, given, f"video_driver: {source}"))
+    except ConfigError as exc:
+        rospy.logfatal(str(exc))
         return 1
-    if not path:
+    if not p["path"]:
         rospy.logfatal("video_driver: no ~path given: pass video:=/path/to/file (a RealSense "
                        ".bag, a video or a folder of images)")
         return 1
-    camera = CameraPublisher(rospy.get_param("~color_topic", topics.COLOR_IMAGE),
-                             rospy.get_param("~depth_topic", topics.DEPTH_IMAGE),
-                             rospy.get_param("~info_topic", topics.CAMERA_INFO),
-                             rospy.get_param("~frame_id", FRAME_ID))
-    camera.wait_for_subscribers(float(rospy.get_param("~wait_s", 10.0)))
+    camera = CameraPublisher(p["color_topic"], p["depth_topic"], p["info_topic"], p["frame_id"])
+    camera.wait_for_subscribers(p["wait_s"])
     time.sleep(0.2)
-    return video_driver.run(camera, path, fps=float(rospy.get_param("~fps", 0)) or None,
-                            loop=bool(rospy.get_param("~loop", False)),
-                            max_frames=int(rospy.get_param("~max_frames", 0)) or None,
-                            width=width)
+    return video_driver.run(camera, p["path"], fps=p["fps"] or None, loop=p["loop"],
+                            max_frames=p["max_frames"] or None, width=p["width"])
 
 
 if __name__ == "__main__":
