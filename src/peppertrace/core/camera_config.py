@@ -1,7 +1,8 @@
 """The camera nodes' parameters (video_driver, stub_camera) as schemas: checked at start like
 every other node's configuration (ros/params.py), documented in docs/configuration.md.
 
-They have no file: each key is a private parameter (the launch files set them).
+They have no file: each key is a private parameter (the launch files set them); a private
+parameter that is no key is an error, so a misspelt one does not go unnoticed.
 """
 from . import topics
 from .config import check_config, non_negative, positive, ros_name
@@ -43,6 +44,7 @@ STUB_CAMERA = {
     "wait_s": (float, 60.0, "seconds to wait for subscribers (and ~go)", positive),
     "wait_for_go": (bool, False, "publish only once the private parameter ~go is true (a test "
                                  "sets it after connecting to the outputs)"),
+    "go": (bool, False, "with wait_for_go: set to true (while the node runs) to start"),
     **_TOPICS,
 }
 

@@ -26,7 +26,7 @@ def main():
     rospy.init_node("stub_camera")
     try:
         _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
-                                  overrides=SCHEMA, apply=lambda _cfg, given, source:
+                                  overrides=params.ALL_PRIVATE, apply=lambda _cfg, given, source:
                                   camera_config.params(SCHEMA, given, f"stub camera: {source}"))
     except ConfigError as exc:
         rospy.logfatal(str(exc))

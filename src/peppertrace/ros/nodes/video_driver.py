@@ -18,7 +18,7 @@ def main():
     rospy.init_node("video_driver")
     try:
         _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
-                                  overrides=SCHEMA, apply=lambda _cfg, given, source:
+                                  overrides=params.ALL_PRIVATE, apply=lambda _cfg, given, source:
                                   camera_config.params(SCHEMA, given, f"video_driver: {source}"))
     except ConfigError as exc:
         rospy.logfatal(str(exc))
