@@ -99,17 +99,19 @@ def _node_messages(rospy, cfg, results):
     try:
         _wait(lambda: color.get_num_connections() and depth.get_num_connections()
               and all(s.get_num_connections() for s in subs), "the node's connections")
-        for i, (t, _) in enumerate(results):
+        sent = 0
+        for i, (t, step) in enumerate(results):
             stamp = rospy.Time.from_sec(BASE + t)
             c = Image(height=4, width=4, encoding="bgr8", step=12, data=bytes(48))
             d = Image(height=4, width=4, encoding="16UC1", step=8, data=bytes(32))
             c.header.stamp = d.header.stamp = stamp
             depth.publish(d)
             color.publish(c)
-            # One frame at a time: the node may drop frames it has no time for; not here.
+            # One frame at a time, and its messages received before the next: the node may
+            # drop frames it has no time for, and its arm publishers keep one message only.
             _wait(lambda: node.stats["processed"] == i + 1, f"frame {i} processed")
-        expected = 3 * sum(step.command is not None for _, step in results)
-        _wait(lambda: len(got) >= expected, f"{expected} messages")
+            sent += 3 if step.command is not None else 0
+            _wait(lambda: len(got) >= sent, f"the messages of frame {i}")
     finally:
         node.shutdown()
         node.srv.shutdown()
