@@ -126,3 +126,20 @@ def test_architecture_doc_shows_the_rule_the_checker_enforces():
     text = (SRC.parent / "docs" / "ARCHITECTURE.md").read_text(encoding="utf-8")
     assert docs.architecture(text) == text, "run 'make docs' and commit docs/ARCHITECTURE.md"
     assert "```mermaid" in text and "| core | `src/peppertrace/core/` | - |" in text
+
+
+def test_every_executable_runs_its_ros_nodes_module_through_bootstrap():
+    import re
+
+    scripts = sorted(p for p in (SRC.parent / "nodes").iterdir() if p.name != "_bootstrap.py")
+    modules = {p.stem for p in (SRC / "peppertrace" / "ros" / "nodes").glob("*.py")} - {"__init__"}
+    named = {}
+    for script in scripts:
+        m = re.search(r'^run\("peppertrace\.ros\.nodes\.(\w+)", __file__\)$', script.read_text(),
+                      re.M)
+        assert m, f"{script.name} does not run a peppertrace.ros.nodes module via _bootstrap"
+        named[script.name] = m.group(1)
+    assert set(named.values()) == modules, (named, modules)
+    for module in modules:
+        text = (SRC / "peppertrace" / "ros" / "nodes" / f"{module}.py").read_text()
+        assert re.search(r"^def main\(", text, re.M), module
