@@ -8,6 +8,7 @@
   <arg name="data_dir" default="" doc="where BROWSE opens: the recorder's data_dir"/>
   <arg name="unit_test" default="false"/>
   <arg name="step_s" default="1.0"/>
+  <arg name="report" default="" doc="file the window keeps a JSON of what it shows in (tests)"/>
   <arg name="config" default="$(find peppertrace)/config/demonstration_gui.yaml"/>
   <node pkg="peppertrace" type="demonstration_gui" name="demonstration_gui" output="screen"
         required="true">
@@ -17,5 +18,6 @@
     <param name="data_dir" type="str" value="$(arg data_dir)"/>
     <param name="unit_test" value="$(arg unit_test)"/>
     <param name="step_s" value="$(arg step_s)"/>
+    <param name="report" type="str" value="$(arg report)"/>
   </node>
 </launch>

@@ -70,8 +70,9 @@ def send_and_wait(pub, logs, text):
 def test_random_commands_are_answered(recorder, batch):
     proc, pub, logs, root, data, before = recorder
     for text in batch:
-        if text.strip().startswith("FILTER"):
-            continue   # the skeletal model answers FILTER (tested with it), not the recorder
+        if text.strip().startswith("FILTER") or text.strip() == "STATE":
+            # FILTER: the skeletal model answers (tested with it); STATE: the state, no line
+            continue
         send_and_wait(pub, logs, text)
     assert proc.poll() is None
     assert files_outside(root, data) == before

@@ -3,8 +3,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from peppertrace.core.commands import (FORMS, Command, CommandError, format_command, parse,
-                                       valid_name)
+from peppertrace.core.commands import (FORMS, NOT_CHART, Command, CommandError, format_command,
+                                       parse, valid_name)
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.statechart.loader import load_chart
 from peppertrace.paths import demonstration_chart
@@ -30,6 +30,7 @@ from peppertrace.paths import demonstration_chart
     ("RENAME_DEMO,wave,hello", Command("RENAME_DEMO", {"old": "wave", "new": "hello"})),
     ("TOGGLE_RECORD", Command("TOGGLE_RECORD")),
     ("STOP_ALL", Command("STOP_ALL")),
+    ("STATE", Command("STATE")),
 ])
 def test_accepted_forms(text, expected):
     assert parse(text) == expected
@@ -71,7 +72,8 @@ def test_unknown_command_lists_the_accepted_forms():
 def test_every_chart_command_is_in_the_grammar_and_back():
     chart = load_chart(demonstration_chart(), DemonstrationModel)
     commands = set(chart.command_to_trigger())
-    assert commands == set(FORMS) - {"FILTER"}
+    assert commands == set(FORMS) - NOT_CHART
+    assert NOT_CHART == {"FILTER", "STATE"}   # answered by a node: no chart trigger
     for command, trigger in chart.command_to_trigger().items():
         assert Command(command).trigger == trigger
 

@@ -8,10 +8,11 @@
     FILTER,<name>
     LIST_DEMOS                 DELETE_DEMO,<name>            RENAME_DEMO,<old>,<new>
     TOGGLE_RECORD              TOGGLE_DEMONSTRATE            REPLAY_LAST       STOP_ALL
+    STATE                      (publish the state and the recent log lines again)
 
 A command maps to a statechart trigger of the same name in lower case (FILTER goes to the
-skeletal model, not the chart). Anything else is a CommandError whose message names the
-accepted forms.
+skeletal model and STATE to the recorder node, not the chart). Anything else is a
+CommandError whose message names the accepted forms.
 """
 import re
 from dataclasses import dataclass, field
@@ -42,10 +43,13 @@ FORMS = {
     "TOGGLE_DEMONSTRATE": "TOGGLE_DEMONSTRATE",
     "REPLAY_LAST": "REPLAY_LAST",
     "STOP_ALL": "STOP_ALL",
+    "STATE": "STATE",
 }
+#: Commands a node answers itself; every other one is a statechart trigger.
+NOT_CHART = {"FILTER", "STATE"}
 NO_ARGUMENTS = {"DISCONNECT", "START_DEMONSTRATE", "STOP_DEMONSTRATE", "STOP_RECORD",
                 "STOP_REPLAY", "LIST_DEMOS", "TOGGLE_RECORD", "TOGGLE_DEMONSTRATE",
-                "REPLAY_LAST", "STOP_ALL"}
+                "REPLAY_LAST", "STOP_ALL", "STATE"}
 
 
 class CommandError(ValueError):

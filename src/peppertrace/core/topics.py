@@ -22,6 +22,15 @@ SKELETAL_ENABLE = "/skeletal_model/enable"
 SIM_REPORT = "/pepper_sim/report"
 SIM_STICK_FIGURE = "/pepper_sim/stick_figure"
 
+
+def log_history_topic(logs_topic):
+    """Where the recorder latches its recent log lines: beside whatever the logs topic is
+    called, so renaming the logs topic in config renames this one too."""
+    return logs_topic.rstrip("/") + "/history"
+
+
+SYSTEM_LOG_HISTORY = log_history_topic(SYSTEM_LOGS)
+
 # (name, type, who publishes) for the documentation.
 CONTRACT = (
     (COLOR_IMAGE, "sensor_msgs/Image", "camera / video driver"),
@@ -37,6 +46,8 @@ CONTRACT = (
      "GUI, stubs, input handlers, demo_script"),
     (SYSTEM_LOGS, "std_msgs/String `[LEVEL] [Component] text`",
      "demonstration_recorder, skeletal_model"),
+    (SYSTEM_LOG_HISTORY, "std_msgs/String, latched, JSON list of the recorder's recent "
+                         "system-log lines (oldest first)", "demonstration_recorder"),
     (STATE, 'std_msgs/String, latched, JSON `{"states": [...], "allowed": {"CONNECT": null or '
             '"why not"}}`', "demonstration_recorder"),
     (RECORDINGS, "std_msgs/String, latched, JSON list of the recorded demos and their "

@@ -1,5 +1,6 @@
 """Builds and runs the demonstration GUI inside an already initialised rospy node
 (the ROS side is the window's bridge, gui/ros_bridge.py)."""
+import os
 import signal
 import sys
 
@@ -40,8 +41,41 @@ def ask_for_demos_once(window, wait_s=10.0):
     return poll
 
 
-def run(config, unit_test=False, step_s=1.0):
-    """Show the window until it is closed, Ctrl+C or ROS shutdown; returns an exit code."""
+def ask_for_state(window, every_s=1.0):
+    """Send STATE each `every_s` until the recorder's state has come.
+
+    The state is latched, so it normally comes unasked; this covers a recorder that was not
+    there yet or a message lost on the way. The recorder answers with its state and log
+    history, latched again.
+    """
+    timer = QTimer(window)
+    timer.setInterval(int(every_s * 1000))
+
+    def check():
+        if window.state.received:
+            timer.stop()
+        else:
+            window.send("STATE")
+    timer.timeout.connect(check)
+    timer.start()
+    return timer
+
+
+def forget_cv2_qt_plugins(environ=os.environ):
+    """Undo what importing opencv-python (via the ROS bridge) does to Qt's environment.
+
+    Its cv2/config-3.py points QT_QPA_PLATFORM_PLUGIN_PATH at cv2's own Qt plugins, which do
+    not load in PyQt5's Qt: on a real display the window aborts before it opens.
+    """
+    for key in ("QT_QPA_PLATFORM_PLUGIN_PATH", "QT_QPA_FONTDIR"):
+        if f"{os.sep}cv2{os.sep}" in environ.get(key, ""):
+            del environ[key]
+
+
+def run(config, unit_test=False, step_s=1.0, report=""):
+    """Show the window until it is closed, Ctrl+C or ROS shutdown; returns an exit code.
+    `report`: a file path to keep gui/report.py's JSON of the window in (empty: none)."""
+    forget_cv2_qt_plugins()
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("PepperTrace")
     window = create_window(config)
@@ -74,6 +108,11 @@ def run(config, unit_test=False, step_s=1.0):
         QTimer.singleShot(int(step_s * 1000), test.start)
     else:
         ask_for_demos_once(window)
+        ask_for_state(window)
+    if report:
+        from peppertrace.gui.report import write_reports
+
+        write_reports(window, report)
 
     app.exec_()
     wake.stop()

@@ -4,12 +4,17 @@ The bridge is the GUI's one way to the outside: gui/ros_bridge.py is the only GU
 imports ROS (the layer rule, peppertrace.apps.layers); the rest of the GUI, the self test
 included, talks to whatever bridge it is given.
 """
+import collections
 import logging
+import threading
 
 from PyQt5.QtCore import QObject, pyqtSignal
 
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.gui.buffers import JointBuffer, LatestSlot, buffer_capacity
+
+
+HOLD_MAX = 500   # messages kept for a window that is not there yet (a log box's worth)
 
 
 class Bridge(QObject):
@@ -19,6 +24,8 @@ class Bridge(QObject):
     state_received = pyqtSignal(str)
     demos_received = pyqtSignal(str)
     skeletal_status_received = pyqtSignal(str)
+    #: the recorder's latched recent log lines (JSON list), for a window that started late.
+    log_history_received = pyqtSignal(str)
     #: (level, text) for problems found in the bridge itself, shown in the log box.
     problem = pyqtSignal(str, str)
 
@@ -30,6 +37,41 @@ class Bridge(QObject):
         self.measured = JointBuffer(cap, len(ARM_JOINTS))
         self.frame = LatestSlot()
         self._listeners = []
+        # A signal emitted before the window has connected to it is lost, and the latched
+        # messages come exactly then (while the widgets are built): hold them until attach().
+        self._hold_lock = threading.Lock()
+        self._held_logs = collections.deque(maxlen=HOLD_MAX)
+        self._held_latest = {}   # signal name -> newest text (state, demos, ...: latched)
+        self._attached = False
+
+    def deliver(self, name, text):
+        """From any thread: emit signal `name` with `text`, or hold it until attach()."""
+        with self._hold_lock:
+            if not self._attached:
+                if name == "log_received":
+                    self._held_logs.append(text)
+                else:
+                    self._held_latest[name] = text
+                return
+        getattr(self, name).emit(text)
+
+    def held(self):
+        """What waits for attach(): [(signal name, text)], log lines first (tests look)."""
+        with self._hold_lock:
+            return ([("log_received", t) for t in self._held_logs]
+                    + list(self._held_latest.items()))
+
+    def attach(self):
+        """The window has connected its slots (Qt thread): hand over what came before, in
+        order; later messages are emitted as they come and queue behind these."""
+        with self._hold_lock:
+            held = ([("log_received", t) for t in self._held_logs]
+                    + list(self._held_latest.items()))
+            self._held_logs.clear()
+            self._held_latest.clear()
+            self._attached = True
+        for name, text in held:
+            getattr(self, name).emit(text)
 
     # The terminal log and the life of the process, which the ROS bridge hands to rospy.
     def loginfo(self, text):

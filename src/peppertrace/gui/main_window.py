@@ -9,7 +9,7 @@ from PyQt5.QtWidgets import (QFileDialog, QMainWindow, QScrollArea, QShortcut, Q
                              QVBoxLayout, QWidget)
 
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.gui import model, panels
+from peppertrace.gui import log_history, model, panels
 from peppertrace.gui.stick_figure import figure_positions
 
 STYLE = """
@@ -41,6 +41,7 @@ class MainWindow(QMainWindow):
         self.redraw_count = 0
         self._seen = {"commanded": -1, "frame": -1}
         self._closed = False
+        self._history_taken = False
         self.shortcuts = dict(config["button_shortcuts"])
         self.setWindowTitle("PepperTrace - Programming by Demonstration")
         self.setStyleSheet(STYLE)
@@ -55,6 +56,7 @@ class MainWindow(QMainWindow):
         bridge.state_received.connect(self.on_state_text)
         bridge.demos_received.connect(self.on_demos_text)
         bridge.skeletal_status_received.connect(self.on_skeletal_status)
+        bridge.log_history_received.connect(self.on_log_history)
         bridge.problem.connect(self.log_local)
         self.library.command.connect(self.send)
         self.library.problem.connect(self.log_local)
@@ -65,6 +67,9 @@ class MainWindow(QMainWindow):
         self.timer.setInterval(max(1, int(round(1000.0 / config["redraw_hz"]))))
         self.timer.timeout.connect(self.redraw)
         self.timer.start()
+        # What came before the window (latched state, log history) once the event loop runs,
+        # so whoever made the window has connected to the bridge's signals too.
+        QTimer.singleShot(0, bridge.attach)
 
     # ------------------------------------------------------------------ building
     def _build(self):
@@ -225,6 +230,23 @@ class MainWindow(QMainWindow):
 
     def append_log(self, line):
         self.log_view.append_line(line)
+
+    def on_log_history(self, text):
+        """The recorder's lines from before this window: put the unseen ones on top (once)."""
+        if self._history_taken:
+            return
+        try:
+            history = log_history.parse_history(text)
+        except ValueError as exc:
+            self.log_local("ERROR", f"[GUI] {exc}")
+            return
+        self._history_taken = True
+        shown = self.log_view.lines()
+        earlier = log_history.earlier_lines(history, shown)
+        if earlier:
+            self.log_view.clear()
+            for line in earlier + shown:
+                self.append_log(line)
 
     def log_local(self, level, text):
         """A message from the GUI itself, shown like the system's (e.g. bad input)."""

@@ -1,7 +1,8 @@
 """The GUI's ROS side: subscribers that only fill buffers or emit Qt signals, one publisher.
 
 rospy runs every subscriber callback in its own thread. Those callbacks never touch a widget:
-low-rate text (logs, state, demo list) goes through queued Qt signals to the main thread;
+low-rate text (logs, state, demo list) goes through queued Qt signals to the main thread
+(held by Bridge.deliver until the window is attached: the latched ones arrive before that);
 high-rate data (angles, camera frames) goes into locked buffers that the window's redraw
 timer reads. The node itself (rospy.init_node) belongs to the caller, so the bridge can share
 a test process's node.
@@ -15,6 +16,7 @@ from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import String
 
 from peppertrace.core.pepper import ARM_JOINTS
+from peppertrace.core.topics import log_history_topic
 from peppertrace.gui.bridge import Bridge
 from peppertrace.gui.buffers import NameMapper
 from peppertrace.ros.images import image_view
@@ -51,6 +53,8 @@ class RosBridge(Bridge):
         self._subs = [
             rospy.Subscriber(config["gui_system_logs_topic"], String, self._on_log,
                              queue_size=200),
+            rospy.Subscriber(log_history_topic(config["gui_system_logs_topic"]), String,
+                             self._on_log_history, queue_size=1),
             rospy.Subscriber(config["state_topic"], String, self._on_state, queue_size=10),
             rospy.Subscriber(config["demos_topic"], String, self._on_demos, queue_size=10),
             rospy.Subscriber(config["skeletal_model_status_topic"], String,
@@ -66,19 +70,23 @@ class RosBridge(Bridge):
     # ---- ROS threads: fill buffers or emit signals, nothing else ----
     def _on_log(self, msg):
         if not self._closed:
-            self.log_received.emit(msg.data)
+            self.deliver("log_received", msg.data)
+
+    def _on_log_history(self, msg):
+        if not self._closed:
+            self.deliver("log_history_received", msg.data)
 
     def _on_state(self, msg):
         if not self._closed:
-            self.state_received.emit(msg.data)
+            self.deliver("state_received", msg.data)
 
     def _on_demos(self, msg):
         if not self._closed:
-            self.demos_received.emit(msg.data)
+            self.deliver("demos_received", msg.data)
 
     def _on_skeletal_status(self, msg):
         if not self._closed:
-            self.skeletal_status_received.emit(msg.data)
+            self.deliver("skeletal_status_received", msg.data)
 
     def _on_commanded(self, msg):
         self.commanded.append(time.monotonic(),

@@ -3,6 +3,7 @@
 ROS callbacks and input devices only parse and post; the node's main loop is the one thread
 that fires triggers, so the machine is never entered twice at once.
 """
+import threading
 from pathlib import Path
 
 import rospy
@@ -31,6 +32,7 @@ class DemonstrationRecorder:
         from peppertrace.ros.skeletal_switch import RosSkeletalModelSwitch
 
         self.cfg = cfg
+        self._state_asked = threading.Event()
         dl = cfg["data_logger"]
         self.display = RosInformationDisplay(cfg["gui_system_logs_topic"], cfg["state_topic"],
                                              cfg["demos_topic"])
@@ -79,6 +81,9 @@ class DemonstrationRecorder:
             return
         if cmd.name == "FILTER":
             return   # the skeletal model takes FILTER itself and reports the result
+        if cmd.name == "STATE":
+            self._state_asked.set()   # answered by the loop, which owns the state
+            return
         self.chart.post(cmd.trigger, **cmd.args)
 
     def spin(self):
@@ -90,6 +95,9 @@ class DemonstrationRecorder:
                 self.chart.drain(timeout=rate_s)
                 # Guards read the world (frames arriving, replay state): publish when they change.
                 self.display.state_changed(self.snapshot())
+                if self._state_asked.is_set():
+                    self._state_asked.clear()
+                    self.display.republish()
         finally:
             self.close()
 

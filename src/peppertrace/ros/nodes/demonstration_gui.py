@@ -2,7 +2,8 @@
 
 Private parameters: ~config (YAML path; default the package's config/demonstration_gui.yaml),
 ~robot_ip, ~robot_port, ~data_dir (override the file when not empty; ros/params.py),
-~unit_test (run the spec's simulated button sequence, then exit), ~step_s (seconds a step).
+~unit_test (run the spec's simulated button sequence, then exit), ~step_s (seconds a step),
+~report (a file the window keeps a JSON of what it shows in: gui/report.py; empty: none).
 """
 import sys
 
@@ -25,9 +26,10 @@ def main(argv=None):
         return 2
     unit_test = bool(rospy.get_param("~unit_test", False))
     step_s = float(rospy.get_param("~step_s", 1.0))
+    report = str(rospy.get_param("~report", ""))
     from peppertrace.gui.app import run  # Qt only after the config is known to be good
 
-    code = run(config, unit_test=unit_test, step_s=step_s)
+    code = run(config, unit_test=unit_test, step_s=step_s, report=report)
     rospy.signal_shutdown("GUI closed")
     return code
 
