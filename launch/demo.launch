@@ -16,6 +16,7 @@
   <arg name="script" default="$(find peppertrace)/config/demo_script.yaml"/>
   <arg name="result" default=""/>   <!-- demo_script writes its outcome (JSON) here -->
   <arg name="record_s" default=""/>   <!-- overrides the script's record_s -->
+  <arg name="gui_report" default=""/>   <!-- with gui:=true: the GUI's JSON of what it shows -->
 
   <include file="$(find peppertrace)/launch/skeletal_model.launch">
     <arg name="video" value="$(arg video)"/>
@@ -41,5 +42,6 @@
     <arg name="robot_ip" value="sim"/>
     <arg name="robot_port" value="9559"/>
     <arg name="data_dir" value="$(arg data_dir)"/>
+    <arg name="report" value="$(arg gui_report)"/>
   </include>
 </launch>

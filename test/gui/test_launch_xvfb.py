@@ -71,3 +71,26 @@ def test_gui_started_late_shows_state_and_earlier_logs(roscore, rospy_node, tmp_
             assert "Traceback" not in gui_out, gui_out[-3000:]
         out = stop(recorder)
         assert "Traceback" not in out, out[-3000:]
+
+
+def test_make_demo_with_a_display_is_usable_at_once(roscore, tmp_path):
+    """demo.launch gui:=true, as `make demo` runs it on a desktop: video driver, skeletal
+    model, recorder and GUI start together; the GUI shows the state, CONNECT is enabled and
+    the recorder's start-up lines are in the log box."""
+    assert shutil.which("xvfb-run"), "xvfb-run is needed (apt-get install xvfb)"
+    report = tmp_path / "gui.json"
+    demo = roslaunch_on_xvfb(roscore, "demo.launch", "gui:=true", f"gui_report:={report}",
+                             f"data_dir:={tmp_path / 'demos'}", "video_max_frames:=60")
+    try:
+        wait_until(lambda: (read_report(report) or {}).get("state_received")
+                   and read_report(report)["buttons"].get("connect_button"), 120,
+                   "the GUI's report of the recorder's state")
+        shown = read_report(report)
+        assert "Robot_Disconnected" in shown["status"]
+        # Said by the recorder as it starts its inputs, while the GUI is still starting.
+        wait_until(lambda: any(line.startswith("[INFO] [Keyboard] keys:")
+                               for line in read_report(report)["log"]), 30,
+                   "the recorder's start-up line in the log box")
+    finally:
+        out = stop(demo)
+        assert "Traceback" not in out, out[-3000:]
