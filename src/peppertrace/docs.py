@@ -28,6 +28,7 @@ def _sections():
         ("config/demonstration_recorder.yaml: inputs", recorder_config.INPUTS),
         ("config/robot.yaml (robot handlers)", robot_config.ROBOT_SCHEMA),
         ("config/robot.yaml: sim, pepper and any other robot's section", robot_config.HANDLER_SCHEMA),
+        ("config/robot.yaml: naoqi (Pepper through NAOqi's ALMotion)", robot_config.NAOQI_SCHEMA),
         ("config/pepper_sim.yaml (pepper_sim node)", robot_config.PEPPER_SIM_SCHEMA),
         ("config/demonstration_gui.yaml (demonstration_gui node)", gui_config.SCHEMA),
     ]

@@ -21,6 +21,30 @@ PEPPER_SIM_DEFAULTS = {
     "stick_figure_height": 240,
 }
 
+# config/robot.yaml's naoqi section: Pepper driven through NAOqi's ALMotion over qi
+# (peppertrace.ros.naoqi_robot); the prepare keys are the steps of its prepare sequence, in
+# order (docs/robot.md).
+NAOQI_DEFAULTS = {
+    "port": 9559,                     # CONNECT,<ip> without a port
+    "connect_timeout_s": 5.0,         # connection_failed when qi does not connect in this time
+    "call_timeout_s": 10.0,           # longest wait for one prepare or restore call
+    "lost_timeout_s": 1.5,            # robot_lost when getAngles does not answer in this time
+    "rate_hz": 50.0,                  # /joint_states from getAngles(names, True)
+    "joint_states_topic": "/joint_states",
+    "left_command_topic": ARM_COMMAND_TOPICS["left"],
+    "right_command_topic": ARM_COMMAND_TOPICS["right"],
+    "speed_fraction": 1.0,            # the safety rule's speed cap before ALMotion
+    "autonomous_life_state": "disabled",   # '' leaves Autonomous Life alone
+    "pause_awareness": True,
+    "breath_off": True,
+    "idle_posture_off": True,
+    "wake_up": True,
+    "posture": "",                    # e.g. Stand: goToPosture after wakeUp ('' = none)
+    "posture_speed": 0.3,
+    "arm_stiffness": 1.0,
+    "restore": True,                  # undo the prepare steps on DISCONNECT / lost / shutdown
+}
+
 # Placeholders a bring-up argument may hold; CONNECT's address fills them in.
 PLACEHOLDERS = ("{ip}", "{port}", "{network_interface}")
 
@@ -54,6 +78,7 @@ ROBOT_DEFAULTS = {
             "pepper_control, naoqi_dcm_driver); then `rospack find naoqi_driver` must print a path. "
             "Without a robot, use CONNECT,sim"),
     },
+    "naoqi": dict(NAOQI_DEFAULTS),
 }
 
 
@@ -94,6 +119,20 @@ DESCRIPTIONS = {
     "requires": "ROS packages that must be installed, checked before starting",
     "network_interface": "this computer's network interface facing the robot",
     "install_hint": "what to tell the user when a required package is missing",
+    "port": "NAOqi's port when CONNECT gives none",
+    "connect_timeout_s": "connection_failed when qi does not connect in this time",
+    "call_timeout_s": "longest wait for one prepare or restore call",
+    "lost_timeout_s": "robot_lost when getAngles does not answer in this time (< 2)",
+    "speed_fraction": "safety rule's speed cap (fraction of Pepper's maximum), in (0, 1]",
+    "autonomous_life_state": "ALAutonomousLife.setState on connect ('' leaves it alone)",
+    "pause_awareness": "ALBasicAwareness.pauseAwareness on connect",
+    "breath_off": "ALMotion.setBreathEnabled('Arms', False) on connect",
+    "idle_posture_off": "ALMotion.setIdlePostureEnabled('Arms', False) on connect",
+    "wake_up": "ALMotion.wakeUp on connect",
+    "posture": "ALRobotPosture.goToPosture after wakeUp ('' = none)",
+    "posture_speed": "goToPosture's speed fraction",
+    "arm_stiffness": "ALMotion.setStiffnesses of the arm joints on connect",
+    "restore": "undo the prepare steps on DISCONNECT, shutdown or a lost robot",
 }
 
 
@@ -118,6 +157,30 @@ HANDLER_SECTION_DEFAULTS = {
     "install_hint": "",
 }
 HANDLER_SCHEMA = _schema(HANDLER_SECTION_DEFAULTS)
+
+
+def _fraction(value):
+    if not math.isfinite(value) or not 0 < value <= 1:
+        return "must be a fraction in (0, 1]"
+    return None
+
+
+def _lost_timeout(value):
+    if not math.isfinite(value) or not 0 < value < 2:
+        return "must be above 0 and below 2 s (a lost robot is reported within 2 s)"
+    return None
+
+
+def _port_number(value):
+    return None if 1 <= value <= 65535 else "must be a port in 1..65535 (NAOqi's is 9559)"
+
+
+NAOQI_SCHEMA = _schema(NAOQI_DEFAULTS, {
+    "port": _port_number, "connect_timeout_s": _above_zero, "call_timeout_s": _above_zero,
+    "lost_timeout_s": _lost_timeout, "rate_hz": _above_zero, "speed_fraction": _fraction,
+    "posture_speed": _fraction, "arm_stiffness": lambda v: None if 0 <= v <= 1 else
+    "must be a stiffness in 0..1"})
+SECTION_SCHEMAS = {"naoqi": NAOQI_SCHEMA}
 ROBOT_SCHEMA = _schema({k: v for k, v in ROBOT_DEFAULTS.items() if not isinstance(v, dict)})
 
 
@@ -133,8 +196,10 @@ def robot_config(values=None, where="config/robot.yaml"):
                        source=where)
     for name in ("sim", "pepper"):
         sections[name] = {**ROBOT_DEFAULTS[name], **sections.get(name, {})}
+    sections.setdefault("naoqi", {})
     for name, section in sections.items():
-        cfg[name] = check_config(section, HANDLER_SCHEMA, source=f"{where}: {name}")
+        cfg[name] = check_config(section, SECTION_SCHEMAS.get(name, HANDLER_SCHEMA),
+                                 source=f"{where}: {name}")
     return cfg
 
 

@@ -1,0 +1,1 @@
+"""Outside the ROS graph: devices and services PepperTrace talks to (no rospy)."""
