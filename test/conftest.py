@@ -92,3 +92,24 @@ def pytest_collection_modifyitems(config, items):
     if soak:
         config.hook.pytest_deselected(items=soak)
         items[:] = [item for item in items if not item.get_closest_marker("soak")]
+
+
+# --- the simulated Pepper's NAOqi face (a real qi session on loopback) ---------------------
+@pytest.fixture
+def naoqi_face():
+    """A NAOqi face serving on a free loopback port: `.url`, `.port`, `.calls(service, method)`.
+
+    Call it with the robot's starting state to get another one: ``naoqi_face(awake=False)``
+    (each is closed after the test).
+    """
+    from peppertrace.io.naoqi_face import serve
+
+    faces = []
+
+    def start(**state):
+        faces.append(serve(**state))
+        return faces[-1]
+
+    yield start
+    for face in faces:
+        face.close()

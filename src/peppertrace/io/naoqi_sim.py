@@ -351,6 +351,9 @@ def _recorded(cls):
 
     for name in NAOQI_CALLS[cls.service]:
         setattr(cls, name, wrap(getattr(cls, name)))
+    # qi's multiThreaded(): a blocking angleInterpolation must not hold getAngles up (NAOqi
+    # answers both at once); SimPepper's lock keeps the state consistent.
+    cls.__qi_threading__ = "multi"
     return cls
 
 

@@ -2,7 +2,8 @@
 
 `make_robot_handler(config)` is what the demonstration recorder uses: CONNECT,sim starts the
 simulated Pepper, any other address the robot named by the config's ``robot`` key
-(a key of ROBOT_HANDLERS). Each handler starts its bring-up launch file as a child process,
+(a key of ROBOT_HANDLERS; ``naoqi`` talks to NAOqi itself: peppertrace.ros.naoqi_robot). Each
+launched handler starts its bring-up launch file as a child process,
 posts ``connected`` once the robot's ``ready_topic`` (/joint_states) delivers a message,
 ``connection_failed(reason=...)`` when it does not, ``robot_lost(reason=...)`` when the
 bring-up exits while connected, and stops it with SIGINT (then SIGTERM, then SIGKILL) on
@@ -22,6 +23,7 @@ import rospy
 from peppertrace.core.addresses import SIM_ADDRESS, validate_robot_address
 from peppertrace.core.interfaces import InterfaceError, RobotHandler
 from peppertrace.core.robot_config import fill_placeholders, robot_config
+from peppertrace.ros.naoqi_robot import NaoqiRobotHandler
 
 
 def _tail(path, lines=3):
@@ -338,7 +340,8 @@ class PepperRobotHandler(LaunchedRobotHandler):
                                  f"facing Pepper ({', '.join(known)})")
 
 
-ROBOT_HANDLERS = {"sim": SimRobotHandler, "pepper": PepperRobotHandler}
+ROBOT_HANDLERS = {"sim": SimRobotHandler, "pepper": PepperRobotHandler,
+                  "naoqi": NaoqiRobotHandler}
 
 
 class ConfiguredRobotHandler(RobotHandler):

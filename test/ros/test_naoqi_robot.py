@@ -1,0 +1,290 @@
+"""The naoqi robot handler against the simulated Pepper's NAOqi face, over real qi on loopback.
+
+Every assertion about what reached the robot reads what the face really received
+(its recorded ALMotion calls) or what it really did (its angles on /joint_states).
+"""
+import math
+import os
+import queue
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from peppertrace.core.naoqi import NAOQI_CALLS
+from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS, MAX_VELOCITY, REST_POSTURE
+from peppertrace.ros.naoqi_robot import NaoqiRobotHandler
+from peppertrace.ros.robot import make_robot_handler
+
+pytestmark = pytest.mark.ros
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+LEFT = "/pepper_dcm/LeftArm_controller/command"
+RIGHT = "/pepper_dcm/RightArm_controller/command"
+LEFT_JOINTS = list(ARM_JOINTS[:5])
+MOTION = ("setAngles", "angleInterpolation")
+CFG = {"naoqi": {"connect_timeout_s": 2.0, "call_timeout_s": 5.0, "lost_timeout_s": 1.0}}
+
+
+class Posted:
+    def __init__(self):
+        self.q = queue.Queue()
+
+    def __call__(self, trigger, **kwargs):
+        self.q.put((trigger, kwargs))
+
+    def next(self, timeout=20):
+        return self.q.get(timeout=timeout)
+
+
+class States:
+    def __init__(self, rospy):
+        from sensor_msgs.msg import JointState
+        self.lock = threading.Lock()
+        self.msgs = []
+        self.sub = rospy.Subscriber("/joint_states", JointState, self.on, queue_size=100)
+
+    def on(self, msg):
+        with self.lock:
+            self.msgs.append((time.monotonic(), dict(zip(msg.name, msg.position))))
+
+    def wait(self, predicate, timeout=10.0, what="a /joint_states message"):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.lock:
+                if self.msgs and predicate(self.msgs[-1][1]):
+                    return self.msgs[-1][1]
+            time.sleep(0.02)
+        raise AssertionError(f"no {what}; last: {self.msgs[-1][1] if self.msgs else None}")
+
+
+def publishers(rospy):
+    from trajectory_msgs.msg import JointTrajectory
+    pubs = {"left": rospy.Publisher(LEFT, JointTrajectory, queue_size=50),
+            "right": rospy.Publisher(RIGHT, JointTrajectory, queue_size=50)}
+    return pubs
+
+
+def trajectory(names, points):
+    import rospy
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    return JointTrajectory(joint_names=list(names), points=[
+        JointTrajectoryPoint(positions=list(p), time_from_start=rospy.Duration.from_sec(t))
+        for p, t in points])
+
+
+def wait_subscribed(pub, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while pub.get_num_connections() == 0:
+        assert time.monotonic() < deadline, "the handler never subscribed to the arm commands"
+        time.sleep(0.05)
+
+
+def wait_calls(face, count, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while len(motion_calls(face)) < count:
+        assert time.monotonic() < deadline, (f"the face received {len(motion_calls(face))} "
+                                             f"motion calls, not {count}")
+        time.sleep(0.02)
+    return motion_calls(face)
+
+
+def motion_calls(face):
+    return [c for c in face.calls("ALMotion") if c[1] in MOTION]
+
+
+def check_safe(calls, speed_fraction=1.0):
+    """Every forwarded angle finite and in the limits; each trajectory's speed within the rule."""
+    for _, method, args in calls:
+        names = args[0]
+        if method == "setAngles":
+            lists, times = [[a] for a in args[1]], None
+            assert 0 < args[2] <= speed_fraction
+        else:
+            lists, times = args[1], args[2]
+        for name, values in zip(names, lists):
+            low, high = JOINT_LIMITS[name]
+            for v in values:
+                assert math.isfinite(v) and low - 1e-9 <= v <= high + 1e-9, (name, v)
+        if times:
+            for name, values, ts in zip(names, lists, times):
+                steps = np.abs(np.diff(values)) / np.diff(ts)
+                assert np.all(steps <= MAX_VELOCITY[name] * speed_fraction * (1 + 1e-6)), name
+
+
+@pytest.fixture
+def connected(roscore, rospy_node, naoqi_face):
+    face = naoqi_face(awake=False, stiffness=0.0, life="solitary", awareness=True)
+    posted = Posted()
+    handler = NaoqiRobotHandler(CFG)
+    handler.setup(posted)
+    handler.connect("127.0.0.1", face.port)
+    assert posted.next() == ("connected", {})
+    pubs = publishers(rospy_node)
+    for pub in pubs.values():
+        wait_subscribed(pub)
+    yield face, handler, posted, pubs
+    handler.disconnect()
+
+
+def test_connect_prepares_the_robot_and_publishes_its_angles(connected, rospy_node):
+    face, handler, posted, _ = connected
+    report = face.robot.report()
+    assert report["life"] == "disabled" and report["awareness"] is False
+    assert report["breath"] is False and report["idle_posture"] is False
+    assert report["awake"] is True and report["arm_stiffness"] == [1.0] * 10
+    states = States(rospy_node)
+    # The arm moved by another NAOqi client shows on /joint_states: they come from the robot.
+    import qi
+    other = qi.Session()
+    other.connect(face.url)
+    other.service("ALMotion").setAngles("RShoulderPitch", 0.3, 0.5)
+    seen = states.wait(lambda q: abs(q["RShoulderPitch"] - 0.3) < 1e-3, what="RShoulderPitch 0.3")
+    assert set(ARM_JOINTS) <= set(seen)
+    other.close()
+    assert any(c[1] == "getAngles" and c[2][1] is True for c in face.calls("ALMotion"))
+    for service, method, _ in face.calls():
+        assert method in NAOQI_CALLS[service]
+
+
+def test_a_streamed_sweep_moves_the_arm_within_the_rule(connected, rospy_node):
+    face, handler, _, pubs = connected
+    states = States(rospy_node)
+    start = dict(REST_POSTURE)
+    sweep = np.linspace(start["LShoulderPitch"], -0.5, 40)
+    for value in sweep:
+        pose = [value if n == "LShoulderPitch" else start[n] for n in LEFT_JOINTS]
+        pubs["left"].publish(trajectory(LEFT_JOINTS, [(pose, 0.05)]))
+        time.sleep(0.05)
+    calls = wait_calls(face, 40)
+    assert all(c[1] == "setAngles" for c in calls)
+    check_safe(calls)
+    states.wait(lambda q: abs(q["LShoulderPitch"] + 0.5) < 1e-3, what="the sweep's end")
+
+
+def test_a_replayed_trajectory_is_one_angle_interpolation(connected, rospy_node):
+    face, handler, _, pubs = connected
+    states = States(rospy_node)
+    right = list(ARM_JOINTS[5:])
+    rest = [REST_POSTURE[n] for n in right]
+    points = []
+    for k in range(1, 6):
+        pose = list(rest)
+        pose[0] = rest[0] - 0.2 * k
+        points.append((pose, 0.2 * k))
+    # A point 3 rad away 10 ms later (a too-fast recording) and one beyond the roll limit.
+    points.append(([rest[0] - 3.0] + rest[1:], 1.01))
+    points.append(([rest[0] - 3.0, -2.5] + rest[2:], 1.5))
+    pubs["right"].publish(trajectory(right, points))
+    calls = wait_calls(face, 1)
+    assert [c[1] for c in calls] == ["angleInterpolation"]
+    names, angles, times, absolute = calls[0][2]
+    assert names == right and absolute is True and len(times[0]) == len(points)
+    check_safe(calls)
+    assert angles[1][-1] == pytest.approx(JOINT_LIMITS["RShoulderRoll"][0])
+    assert times[0][5] > 1.01   # re-timed, not sent at 300 rad/s
+    states.wait(lambda q: abs(q["RShoulderRoll"] - JOINT_LIMITS["RShoulderRoll"][0]) < 1e-3,
+                timeout=15, what="the trajectory's end")
+
+
+def test_nan_and_out_of_limit_commands_never_reach_the_robot(connected):
+    face, handler, _, pubs = connected
+    rest = [REST_POSTURE[n] for n in LEFT_JOINTS]
+    nan = list(rest)
+    nan[1] = float("nan")
+    inf = list(rest)
+    inf[3] = float("inf")
+    beyond = list(rest)
+    beyond[0] = 9.0
+    for bad in (nan, inf):
+        pubs["left"].publish(trajectory(LEFT_JOINTS, [(bad, 0.5)]))
+    pubs["left"].publish(trajectory(LEFT_JOINTS, [(rest, 0.2), (nan, 0.4)]))
+    pubs["left"].publish(trajectory(LEFT_JOINTS, [(beyond, 1.0)]))
+    calls = wait_calls(face, 1)   # messages of one topic arrive in order: the last one is here
+    time.sleep(0.3)
+    calls = motion_calls(face)
+    assert len(calls) == 1 and handler.refused == 3
+    check_safe(calls)
+    assert calls[0][2][1][0] == pytest.approx(JOINT_LIMITS["LShoulderPitch"][1])
+
+
+def test_disconnect_stops_forwarding_and_restores_the_robot(connected):
+    face, handler, posted, pubs = connected
+    rest = [REST_POSTURE[n] for n in LEFT_JOINTS]
+    pubs["left"].publish(trajectory(LEFT_JOINTS, [(rest, 0.2)]))
+    wait_calls(face, 1)
+    handler.disconnect()
+    after = len(face.calls())
+    moved = list(rest)
+    moved[0] = 0.0
+    for _ in range(5):
+        pubs["left"].publish(trajectory(LEFT_JOINTS, [(moved, 0.2)]))
+        time.sleep(0.1)
+    time.sleep(0.5)
+    assert face.calls()[after:] == []
+    report = face.robot.report()
+    assert report["life"] == "solitary" and report["awareness"] is True
+    assert report["breath"] is True and report["idle_posture"] is True
+    assert report["awake"] is False and report["arm_stiffness"] == [0.0] * 10
+    restore = [c[1] for c in face.calls() if c[1] in ("stopMove", "rest", "setState")]
+    assert restore == ["setState", "stopMove", "rest", "setState"]   # prepare's, then restore's
+    assert posted.q.empty() and not handler.is_alive()
+
+
+def _face_process(*extra):
+    proc = subprocess.Popen([sys.executable, "-m", "peppertrace.io.naoqi_face", "--port", "0",
+                             *extra], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                            text=True, env=dict(os.environ, PYTHONPATH=os.path.join(REPO, "src")))
+    for line in proc.stdout:
+        if line.startswith("NAOqi face on "):
+            return proc, int(line.strip().rsplit(":", 1)[1])
+    raise AssertionError(f"the NAOqi face process ended with code {proc.wait()}")
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGSTOP], ids=["killed", "frozen"])
+def test_naoqi_that_goes_away_is_a_lost_robot(roscore, rospy_node, sig):
+    proc, port = _face_process()
+    posted = Posted()
+    handler = NaoqiRobotHandler(CFG)
+    handler.setup(posted)
+    try:
+        handler.connect("127.0.0.1", port)
+        assert posted.next() == ("connected", {})
+        states = States(rospy_node)
+        states.wait(lambda q: True)
+        proc.send_signal(sig)
+        t0 = time.monotonic()
+        trigger, kwargs = posted.next()
+        print(f"robot_lost {time.monotonic() - t0:.2f} s after {sig.name}: {kwargs['reason']}")
+        assert trigger == "robot_lost" and "NAOqi" in kwargs["reason"]
+        assert not handler.is_alive()
+    finally:
+        handler.disconnect()
+        proc.kill()
+        proc.wait()
+
+
+def test_wrong_port_and_silent_address_are_refused(roscore, rospy_node):
+    with socket.socket() as closed:
+        closed.bind(("127.0.0.1", 0))
+        free = closed.getsockname()[1]
+    silent = socket.socket()   # accepts the connection, never speaks qi
+    silent.bind(("127.0.0.1", 0))
+    silent.listen(4)
+    try:
+        for port, words in ((free, "cannot connect to NAOqi"), (silent.getsockname()[1],
+                                                                  "did not answer within 2 s")):
+            posted = Posted()
+            handler = make_robot_handler({"robot": "naoqi", **CFG})
+            handler.setup(posted)
+            handler.connect("127.0.0.1", port)      # returns at once: the recorder never waits
+            trigger, kwargs = posted.next()
+            assert trigger == "connection_failed" and words in kwargs["reason"], kwargs
+            assert f"127.0.0.1:{port}" in kwargs["reason"] and not handler.is_alive()
+            handler.disconnect()
+    finally:
+        silent.close()
