@@ -16,8 +16,9 @@ import time
 import numpy as np
 import pytest
 
+from peppertrace.core.command_rule import violations
 from peppertrace.core.naoqi import NAOQI_CALLS
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS, MAX_VELOCITY, REST_POSTURE
+from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS, REST_POSTURE
 from peppertrace.ros.naoqi_robot import NaoqiRobotHandler
 from peppertrace.ros.robot import make_robot_handler
 
@@ -98,22 +99,19 @@ def motion_calls(face):
 
 
 def check_safe(calls, speed_fraction=1.0):
-    """Every forwarded angle finite and in the limits; each trajectory's speed within the rule."""
+    """What the face received obeys the one rule: finite, in the joint and collision limits,
+    each trajectory's speed within `speed_fraction`, setAngles' fraction within it too."""
     for _, method, args in calls:
         names = args[0]
         if method == "setAngles":
-            lists, times = [[a] for a in args[1]], None
             assert 0 < args[2] <= speed_fraction
+            points = [(args[1], 1.0)]
         else:
             lists, times = args[1], args[2]
-        for name, values in zip(names, lists):
-            low, high = JOINT_LIMITS[name]
-            for v in values:
-                assert math.isfinite(v) and low - 1e-9 <= v <= high + 1e-9, (name, v)
-        if times:
-            for name, values, ts in zip(names, lists, times):
-                steps = np.abs(np.diff(values)) / np.diff(ts)
-                assert np.all(steps <= MAX_VELOCITY[name] * speed_fraction * (1 + 1e-6)), name
+            assert all(ts == times[0] for ts in times)
+            points = [([values[k] for values in lists], t) for k, t in enumerate(times[0])]
+        found = violations(names, points, speed_fraction)
+        assert not found, [str(v) for v in found]
 
 
 @pytest.fixture
