@@ -56,6 +56,15 @@ def _per_joint(values, count, what):
     return values
 
 
+def _key_lists(values, count, what):
+    """Per joint a list of keys, from NAOqi's forms: a number, a list, a list of lists."""
+    if not isinstance(values, (list, tuple)):
+        values = [values]
+    if count == 1 and (not values or not isinstance(values[0], (list, tuple))):
+        values = [values]
+    return _per_joint(values, count, what)
+
+
 class SimPepper:
     """The robot state behind all four services (one lock, one simulated arm)."""
 
@@ -222,11 +231,8 @@ class ALMotion(_Service):
 
     def angleInterpolation(self, names, angleLists, timeLists, isAbsolute):
         names = _names(names)
-        angle_lists = _per_joint(angleLists if len(names) > 1 else [angleLists], len(names),
-                                 "angle lists")
-        time_lists = _per_joint(timeLists if len(names) > 1 or not isinstance(timeLists, list)
-                                or not timeLists or isinstance(timeLists[0], list)
-                                else [timeLists], len(names), "time lists")
+        angle_lists = _key_lists(angleLists, len(names), "angle lists")
+        time_lists = _key_lists(timeLists, len(names), "time lists")
         per_joint = {}
         now = dict(zip(names, self.robot.angles(names)))
         for name, angles, times in zip(names, angle_lists, time_lists):
@@ -257,9 +263,13 @@ class ALMotion(_Service):
     def angleInterpolationBezier(self, jointNames, times, controlPoints):
         # The keys' angles, reached at their times; the Bezier handles are not simulated.
         names = _names(jointNames)
-        angles = [[k[0] if isinstance(k, (list, tuple)) else k for k in keys]
-                  for keys in _per_joint(controlPoints, len(names), "key lists")]
-        self.angleInterpolation(names, angles, _per_joint(times, len(names), "time lists"),
+        keys = controlPoints
+        if len(names) == 1 and keys and not (isinstance(keys[0], (list, tuple)) and keys[0]
+                                             and isinstance(keys[0][0], (list, tuple))):
+            keys = [keys]   # one joint's keys, not wrapped in a per-joint list
+        angles = [[k[0] if isinstance(k, (list, tuple)) else k for k in joint_keys]
+                  for joint_keys in _per_joint(keys, len(names), "key lists")]
+        self.angleInterpolation(names, angles, _key_lists(times, len(names), "time lists"),
                                 True)
 
     def getAngles(self, names, useSensors):
