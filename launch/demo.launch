@@ -16,6 +16,11 @@
   <arg name="script" default="$(find peppertrace)/config/demo_script.yaml"/>
   <arg name="result" default=""/>   <!-- demo_script writes its outcome (JSON) here -->
   <arg name="record_s" default=""/>   <!-- overrides the script's record_s -->
+  <!-- robot:=naoqi robot_ip:=127.0.0.1 robot_port:=<port>: through a NAOqi face (or robot)
+       instead of CONNECT,sim; make demo with the option robot naoqi (README) starts the face. -->
+  <arg name="robot" default="sim"/>
+  <arg name="robot_ip" default="sim"/>
+  <arg name="robot_port" default="9559"/>
 
   <include file="$(find peppertrace)/launch/skeletal_model.launch">
     <arg name="video" value="$(arg video)"/>
@@ -27,7 +32,7 @@
 
   <include file="$(find peppertrace)/launch/demonstration_recorder.launch">
     <arg name="data_dir" value="$(arg data_dir)"/>
-    <arg name="robot" value="sim"/>
+    <arg name="robot" value="$(arg robot)"/>
   </include>
 
   <node unless="$(arg gui)" pkg="peppertrace" type="demo_script" name="demo_script"
@@ -35,11 +40,13 @@
     <param name="script" value="$(arg script)"/>
     <param name="result" value="$(arg result)"/>
     <param name="record_s" value="$(arg record_s)"/>
+    <param name="robot" type="str" value="$(arg robot_ip)"/>
+    <param name="port" type="str" value="$(arg robot_port)"/>
   </node>
 
   <include if="$(arg gui)" file="$(find peppertrace)/launch/demonstration_gui.launch">
-    <arg name="robot_ip" value="sim"/>
-    <arg name="robot_port" value="9559"/>
+    <arg name="robot_ip" value="$(arg robot_ip)"/>
+    <arg name="robot_port" value="$(arg robot_port)"/>
     <arg name="data_dir" value="$(arg data_dir)"/>
   </include>
 </launch>

@@ -4,7 +4,7 @@
   <arg name="config" default="$(find peppertrace)/config/demonstration_recorder.yaml"/>
   <arg name="data_dir" default="" doc="overrides data_logger.data_dir"/>
   <arg name="demo_name" default="" doc="overrides data_logger.demo_name"/>
-  <arg name="robot" default="" doc="pepper or sim: overrides robot.yaml's robot"/>
+  <arg name="robot" default="" doc="pepper, naoqi or sim: overrides robot.yaml's robot"/>
   <arg name="network_interface" default="" doc="overrides robot.yaml's pepper.network_interface"/>
   <arg name="unit_test" default="false"/>
 

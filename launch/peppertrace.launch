@@ -1,10 +1,12 @@
 <launch>
   <!-- The whole PepperTrace system (spec section 6.1):
-         roslaunch peppertrace peppertrace.launch robot_ip:=<ip> network_interface:=<iface>
+         roslaunch peppertrace peppertrace.launch robot:=naoqi robot_ip:=<ip> robot_port:=9559
+         roslaunch peppertrace peppertrace.launch robot_ip:=<ip> network_interface:=<iface> (DCM)
        robot_ip:=sim uses the simulated Pepper; video:=<file> plays a recording (RealSense .bag,
        a video or an image folder) instead of the live camera; gui:=false runs without a window. -->
   <arg name="robot_ip" default="sim"/>
   <arg name="robot_port" default="9559"/>
+  <arg name="robot" default="pepper" doc="a real robot: naoqi (ALMotion over qi) or pepper (DCM bring-up)"/>
   <arg name="network_interface" default="eth0"/>
   <arg name="align_depth" default="true"/>
   <arg name="color_fps" default="15"/>
@@ -30,7 +32,7 @@
   <include file="$(find peppertrace)/launch/demonstration_recorder.launch">
     <arg name="data_dir" value="$(arg data_dir)"/>
     <arg name="demo_name" value="$(arg demo_name)"/>
-    <arg name="robot" value="$(eval 'sim' if robot_ip == 'sim' else 'pepper')"/>
+    <arg name="robot" value="$(eval 'sim' if robot_ip == 'sim' else robot)"/>
     <arg name="network_interface" value="$(arg network_interface)"/>
   </include>
 

@@ -10,6 +10,7 @@
   <arg name="env_loader" default="$(find peppertrace)/scripts/env_loader.sh"/>
   <arg name="robot_ip" default="sim"/>
   <arg name="robot_port" default="9559"/>
+  <arg name="robot" default="pepper" doc="a real robot: naoqi (ALMotion over qi) or pepper (DCM bring-up)"/>
   <arg name="network_interface" default="eth0"/>
   <arg name="video" default=""/>
   <arg name="color_fps" default="15"/>
@@ -38,7 +39,7 @@
              env-loader="$(arg env_loader)" default="true"/>
     <include file="$(find peppertrace)/launch/demonstration_recorder.launch">
       <arg name="data_dir" value="$(arg data_dir)"/>
-      <arg name="robot" value="$(eval 'sim' if robot_ip == 'sim' else 'pepper')"/>
+      <arg name="robot" value="$(eval 'sim' if robot_ip == 'sim' else robot)"/>
       <arg name="network_interface" value="$(arg network_interface)"/>
     </include>
     <include file="$(find peppertrace)/launch/demonstration_gui.launch">

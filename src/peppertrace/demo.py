@@ -5,6 +5,9 @@ the run's topics with `rosbag record`, runs launch/demo.launch (video driver on 
 video of a real person, skeletal model, demonstration recorder, simulated Pepper through
 CONNECT,sim, and the demo_script node's scripted sequence, or the GUI with --gui), then
 writes the report: the recording's bags, angles.png, contact_sheet.png and summary.json.
+With --robot naoqi the simulated Pepper is its NAOqi face instead (peppertrace.io.naoqi_face,
+a qi service on a free loopback port) and the recorder's naoqi handler drives it through
+ALMotion: CONNECT,127.0.0.1,<port>; summary.json then holds the face's own report.
 The last line of the output names summary.json.
 """
 import argparse
@@ -130,8 +133,41 @@ def stop_rosbag(proc, bag, timeout=15):
         raise DemoError(f"rosbag record did not close {bag}: see {bag.parent / 'logs'}")
 
 
-def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=None):
-    """Run the demo into `out`; returns the summary dict (raises DemoError on failure)."""
+def start_naoqi_face(env, log, timeout=30):
+    """The simulated Pepper's NAOqi face as a child process; returns (process, port)."""
+    proc = start([sys.executable, "-m", "peppertrace.io.naoqi_face", "--port", "0"], env, log)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise DemoError(f"the NAOqi face exited with code {proc.returncode}: see {log}")
+        for line in Path(log).read_text(errors="replace").splitlines():
+            if line.startswith("NAOqi face on "):
+                return proc, int(line.strip().rsplit(":", 1)[1])
+        time.sleep(0.1)
+    stop(proc)
+    raise DemoError(f"the NAOqi face did not start within {timeout} s: see {log}")
+
+
+def naoqi_face_report(port):
+    """The face's own JSON report (what ALMotion received and did), or None."""
+    try:
+        from peppertrace.io.naoqi_face import REPORT_SERVICE, quiet_qi
+        qi = quiet_qi()
+        session = qi.Session()
+        session.connect(f"tcp://127.0.0.1:{port}")
+        report = json.loads(session.service(REPORT_SERVICE).report())
+        session.close()
+        return report
+    except (RuntimeError, ImportError, ValueError) as exc:
+        say(f"could not read the NAOqi face's report: {exc}")
+        return None
+
+
+def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=None,
+        robot="sim"):
+    """Run the demo into `out`; returns the summary dict (raises DemoError on failure).
+
+    `robot`: sim (CONNECT,sim) or naoqi (the simulated Pepper's NAOqi face over qi)."""
     root = Path(root or package_root())
     video = Path(video)
     if not video.is_file():
@@ -148,12 +184,18 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
     say(f"private roscore on port {port}; logs in {out / 'logs'}")
     core = start(["roscore", "-p", str(port)], env, out / "logs" / "roscore.out")
     procs = []
+    face_report = None
     try:
         wait_master(env, core)
         recorder = record_run(env, run_bag, out / "logs" / "run_bag.out")
         procs.append(recorder)
         args = [f"video:={video.resolve()}", f"data_dir:={data}", f"result:={result_path}",
                 f"gui:={'true' if gui else 'false'}"]
+        if robot == "naoqi":
+            face, face_port = start_naoqi_face(env, out / "logs" / "naoqi_face.out")
+            procs.append(face)
+            say(f"the simulated Pepper's NAOqi face on tcp://127.0.0.1:{face_port}")
+            args += ["robot:=naoqi", "robot_ip:=127.0.0.1", f"robot_port:={face_port}"]
         if quick:
             args.append(f"video_max_frames:={QUICK['video_max_frames']}")
             record_s = record_s or QUICK["record_s"]
@@ -187,6 +229,8 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
             done.set()
             printer.join(1)
         stop_rosbag(recorder, run_bag)
+        if robot == "naoqi":
+            face_report = naoqi_face_report(face_port)
     finally:
         for p in procs:
             stop(p)
@@ -200,7 +244,8 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
     from peppertrace.demo_report import write_report
     summary = write_report(out, run_bag, paths, extra={
         "video": str(video), "run_s": round(ran_s, 1), "mode": "gui" if gui else "scripted",
-        "recording": result.get("recording"),
+        "recording": result.get("recording"), "robot": robot,
+        **({"naoqi_face": face_report} if robot == "naoqi" else {}),
         "recording_bags": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out)
                            else str(p) for p in paths],
         "script_ok": result.get("ok")})
@@ -238,13 +283,16 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true",
                         help="one second of video, two seconds recorded (tests)")
     parser.add_argument("--record-s", type=float, help="seconds to record (default: the script's)")
+    parser.add_argument("--robot", choices=("sim", "naoqi"), default="sim",
+                        help="sim: CONNECT,sim; naoqi: the simulated Pepper's NAOqi face, "
+                             "driven by the naoqi robot handler over qi")
     args = parser.parse_args(argv)
     root = package_root()
     out = Path(args.out or root / "report" / f"demo-{datetime.now():%Y%m%d-%H%M%S}").resolve()
     video = Path(args.video) if args.video else root / DEFAULT_VIDEO
     try:
         summary = run(out, video, gui=args.gui, quick=args.quick, record_s=args.record_s,
-                      root=root)
+                      root=root, robot=args.robot)
     except DemoError as exc:
         say(f"FAILED: {exc}")
         return 1
@@ -255,7 +303,8 @@ def main(argv=None):
         v = summary.get(k)
         say(f"  {k:28s} {v:.1f}" if isinstance(v, float) else f"  {k:28s} {v}")
     what = ("the GUI session" if args.gui else
-            "connected to the simulated Pepper, demonstrated, recorded "
+            f"connected to the simulated Pepper{' through NAOqi' if args.robot == 'naoqi' else ''}, "
+            "demonstrated, recorded "
             f"{summary['recording']}, replayed it, disconnected")
     say(f"Done in {summary['run_s']:.0f} s on {Path(summary['video']).name} (a real person, "
         f"through MediaPipe and the real nodes): {what}.")

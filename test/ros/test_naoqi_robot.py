@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 import pytest
+from helpers import roslaunch, stop, wait_until
 
 from peppertrace.core.command_rule import violations
 from peppertrace.core.naoqi import NAOQI_CALLS
@@ -286,3 +287,35 @@ def test_wrong_port_and_silent_address_are_refused(roscore, rospy_node):
             handler.disconnect()
     finally:
         silent.close()
+
+
+def test_the_recorder_drives_a_naoqi_robot(roscore, rospy_node, naoqi_face, tmp_path):
+    """roslaunch demonstration_recorder.launch robot:=naoqi + CONNECT,127.0.0.1,<port>."""
+    from std_msgs.msg import String
+
+    face = naoqi_face()
+    states = []
+    state_sub = rospy_node.Subscriber("/peppertrace/state", String, lambda m: states.append(m.data))
+    commands = rospy_node.Publisher("/gui/commands", String, queue_size=10)
+    proc = roslaunch(roscore, "demonstration_recorder.launch", "robot:=naoqi",
+                     f"data_dir:={tmp_path}")
+    try:
+        wait_until(lambda: commands.get_num_connections() > 0 and states, 60, "the recorder")
+        commands.publish(String(f"CONNECT,127.0.0.1,{face.port}"))
+        wait_until(lambda: "Robot_Connected_Idle" in states[-1], 30, "Robot_Connected_Idle")
+        joint_states = States(rospy_node)
+        joint_states.wait(lambda q: True)
+        pubs = publishers(rospy_node)
+        wait_subscribed(pubs["left"])
+        target = [REST_POSTURE[n] for n in LEFT_JOINTS]
+        target[0] = 0.2
+        pubs["left"].publish(trajectory(LEFT_JOINTS, [(target, 1.0)]))
+        check_safe(wait_calls(face, 1))
+        joint_states.wait(lambda q: abs(q["LShoulderPitch"] - 0.2) < 1e-3, what="the move")
+        commands.publish(String("DISCONNECT"))
+        wait_until(lambda: "Robot_Disconnected" in states[-1], 30, "Robot_Disconnected")
+        wait_until(lambda: face.robot.report()["life"] == "solitary", 10, "the restore")
+    finally:
+        state_sub.unregister()
+        out = stop(proc)
+    assert "Traceback" not in out, out[-3000:]
