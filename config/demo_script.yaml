@@ -11,6 +11,8 @@ steps:
   - send: CONNECT,{robot},{port}
   - wait_state: Robot_Connected_Idle
     timeout_s: 60
+  - wait_allowed: START_DEMONSTRATE   # camera frames arrive (a NAOqi robot connects at once)
+    timeout_s: 60
   - send: START_DEMONSTRATE
   - wait_state: Tracking           # a person found in the video
     timeout_s: 60

@@ -5,7 +5,8 @@
   <arg name="host" default="127.0.0.1"/>
   <arg name="port" default="9559"/>
   <arg name="asleep" default="false" doc="start at rest without stiffness, as a robot just booted"/>
-  <node pkg="peppertrace" type="pepper_naoqi_sim" name="pepper_naoqi_sim" output="screen"
-        required="true"
-        args="--host $(arg host) --port $(arg port) $(eval '--asleep' if asleep else '')"/>
+  <node unless="$(arg asleep)" pkg="peppertrace" type="pepper_naoqi_sim" name="pepper_naoqi_sim"
+        output="screen" required="true" args="--host $(arg host) --port $(arg port)"/>
+  <node if="$(arg asleep)" pkg="peppertrace" type="pepper_naoqi_sim" name="pepper_naoqi_sim"
+        output="screen" required="true" args="--host $(arg host) --port $(arg port) --asleep"/>
 </launch>

@@ -6,6 +6,7 @@
       - send: CONNECT,sim,9559                 # a /gui/commands string (checked by the grammar)
       - wait_state: Robot_Connected_Idle       # an active state, or its last part (Tracking)
         timeout_s: 40
+      - wait_allowed: START_DEMONSTRATE        # until the recorder would take the command
       - wait_s: "{record_s}"                   # sleep
       - find_recording: demo                   # LIST_DEMOS; the newest complete recording of
                                                # demo (made during this run) -> {recording}
@@ -22,7 +23,8 @@ import yaml
 
 from peppertrace.core import commands
 
-ACTIONS = ("send", "wait_state", "wait_s", "find_recording", "wait_replay_end", "wait_silent")
+ACTIONS = ("send", "wait_state", "wait_allowed", "wait_s", "find_recording", "wait_replay_end",
+           "wait_silent")
 OPTIONS = {"timeout_s", "quiet_s"}
 PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 # Filled while the script runs, so they may be used before they have a value at load time.
@@ -121,6 +123,10 @@ def parse_script(data, source="the demo script", overrides=None):
             if not names or not all(isinstance(v, str) and v for v in names):
                 raise ScriptError(f"{where}: wait_state takes a state name or a list of them")
             value = tuple(names)
+        elif action == "wait_allowed":
+            if value not in commands.FORMS:
+                raise ScriptError(f"{where}: wait_allowed takes a command name "
+                                  f"({', '.join(commands.FORMS)})")
         elif action == "wait_s":
             value = _positive(fill(value, defaults) if isinstance(value, str) else value,
                               "wait_s", where)

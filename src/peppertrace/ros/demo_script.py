@@ -56,6 +56,13 @@ class DemoScript(RecorderClient):
     def do_wait_state(self, step):
         self.wait(lambda: self.active(step.value), " or ".join(step.value), step.timeout_s)
 
+    def do_wait_allowed(self, step):
+        # The state's "allowed" is None for a command the recorder would take now (its guards,
+        # e.g. camera frames arriving, hold): a robot that connects at once needs this.
+        self.wait(lambda: bool(self.state) and step.value in self.state.get("allowed", {})
+                  and self.state["allowed"][step.value] is None,
+                  f"{step.value} to be allowed", step.timeout_s)
+
     def do_wait_s(self, step):
         deadline = time.monotonic() + step.value
         while time.monotonic() < deadline and not rospy.is_shutdown():

@@ -1,10 +1,9 @@
 """Robot handlers (the spec's Robot Event Handler): bring a robot up as a child roslaunch.
 
 `make_robot_handler(config)` is what the demonstration recorder uses: CONNECT,sim starts the
-simulated Pepper, any other address the robot named by the config's ``robot`` key
-(a key of ROBOT_HANDLERS; ``naoqi`` talks to NAOqi itself: peppertrace.ros.naoqi_robot). Each
-launched handler starts its bring-up launch file as a child process,
-posts ``connected`` once the robot's ``ready_topic`` (/joint_states) delivers a message,
+simulated Pepper, any other address the robot named by the config's ``robot`` key (a key of
+ROBOT_HANDLERS; naoqi: ros.naoqi_robot). Each launched handler starts its bring-up launch
+file as a child process, posts ``connected`` once the robot's ``ready_topic`` delivers,
 ``connection_failed(reason=...)`` when it does not, ``robot_lost(reason=...)`` when the
 bring-up exits while connected, and stops it with SIGINT (then SIGTERM, then SIGKILL) on
 disconnect. Config keys and defaults: peppertrace.core.robot_config (ROBOT_DEFAULTS, HANDLER_SCHEMA).
