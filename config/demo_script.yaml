@@ -11,7 +11,11 @@ steps:
   - send: CONNECT,{robot},{port}
   - wait_state: Robot_Connected_Idle
     timeout_s: 60
-  - wait_allowed: START_DEMONSTRATE   # camera frames arrive (a NAOqi robot connects at once)
+  # A NAOqi robot connects at once: wait for the camera frames and the skeletal model (its
+  # latched status comes once its enable service is up) before demonstrating.
+  - wait_allowed: START_DEMONSTRATE
+    timeout_s: 60
+  - wait_message: /skeletal_model/status
     timeout_s: 60
   - send: START_DEMONSTRATE
   - wait_state: Tracking           # a person found in the video

@@ -315,6 +315,8 @@ def test_the_recorder_drives_a_naoqi_robot(roscore, rospy_node, naoqi_face, tmp_
         commands.publish(String("DISCONNECT"))
         wait_until(lambda: "Robot_Disconnected" in states[-1], 30, "Robot_Disconnected")
         wait_until(lambda: face.robot.report()["life"] == "solitary", 10, "the restore")
+        report = face.robot.report()   # it was awake before CONNECT: it stays so, stiff
+        assert report["awake"] is True and report["arm_stiffness"] == [1.0] * 10
     finally:
         state_sub.unregister()
         out = stop(proc)

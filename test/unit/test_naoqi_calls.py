@@ -71,13 +71,14 @@ def test_prepare_sequence_in_documented_order_with_only_listed_calls():
     plan = prepare_plan(naoqi_cfg(posture="Stand"))
     steps = [(service, method) for _, service, method, _ in plan]
     assert steps == [
-        ("ALAutonomousLife", "getState"), ("ALAutonomousLife", "setState"),
-        ("ALBasicAwareness", "isEnabled"), ("ALBasicAwareness", "pauseAwareness"),
+        ("ALMotion", "robotIsWakeUp"), ("ALMotion", "getStiffnesses"),
+        ("ALAutonomousLife", "getState"), ("ALBasicAwareness", "isEnabled"),
+        ("ALAutonomousLife", "setState"), ("ALBasicAwareness", "pauseAwareness"),
         ("ALMotion", "setBreathEnabled"), ("ALMotion", "setIdlePostureEnabled"),
-        ("ALMotion", "robotIsWakeUp"), ("ALMotion", "wakeUp"),
-        ("ALRobotPosture", "goToPosture"),
-        ("ALMotion", "getStiffnesses"), ("ALMotion", "setStiffnesses")]
-    assert plan[1][3] == ("disabled",) and plan[-1][3] == (list(ARM_JOINTS), 1.0)
+        ("ALMotion", "wakeUp"), ("ALRobotPosture", "goToPosture"),
+        ("ALMotion", "setStiffnesses")]
+    assert [key for key, *_ in plan[:4]] == ["awake", "stiffness", "life", "awareness"]
+    assert plan[4][3] == ("disabled",) and plan[-1][3] == (list(ARM_JOINTS), 1.0)
     assert uses_only_listed_calls(plan)
 
 

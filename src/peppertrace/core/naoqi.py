@@ -79,26 +79,32 @@ def prepare_plan(cfg):
     """The prepare sequence for the naoqi config section: [(key, service, method, args)].
 
     `key` names what the call's answer is kept as, to restore it later (None: nothing kept).
-    The order is the one docs/robot.md documents.
+    What is restored is read first, before any step changes it (disabling Autonomous Life
+    puts Pepper to rest, for one). The order is the one docs/robot.md documents.
     """
     plan = []
+    if cfg["wake_up"]:
+        plan.append(("awake", "ALMotion", "robotIsWakeUp", ()))
+    plan.append(("stiffness", "ALMotion", "getStiffnesses", (list(ARM_JOINTS),)))
     if cfg["autonomous_life_state"]:
-        plan += [("life", "ALAutonomousLife", "getState", ()),
-                 (None, "ALAutonomousLife", "setState", (cfg["autonomous_life_state"],))]
+        plan.append(("life", "ALAutonomousLife", "getState", ()))
     if cfg["pause_awareness"]:
-        plan += [("awareness", "ALBasicAwareness", "isEnabled", ()),
-                 (None, "ALBasicAwareness", "pauseAwareness", ())]
+        plan.append(("awareness", "ALBasicAwareness", "isEnabled", ()))
+    if cfg["autonomous_life_state"]:
+        plan.append((None, "ALAutonomousLife", "setState", (cfg["autonomous_life_state"],)))
+    if cfg["pause_awareness"]:
+        plan.append((None, "ALBasicAwareness", "pauseAwareness", ()))
     if cfg["breath_off"]:
         plan.append((None, "ALMotion", "setBreathEnabled", ("Arms", False)))
     if cfg["idle_posture_off"]:
         plan.append((None, "ALMotion", "setIdlePostureEnabled", ("Arms", False)))
     if cfg["wake_up"]:
-        plan += [("awake", "ALMotion", "robotIsWakeUp", ()), (None, "ALMotion", "wakeUp", ())]
+        plan.append((None, "ALMotion", "wakeUp", ()))
     if cfg["posture"]:
         plan.append((None, "ALRobotPosture", "goToPosture",
                      (cfg["posture"], float(cfg["posture_speed"]))))
-    plan += [("stiffness", "ALMotion", "getStiffnesses", (list(ARM_JOINTS),)),
-             (None, "ALMotion", "setStiffnesses", (list(ARM_JOINTS), float(cfg["arm_stiffness"])))]
+    plan.append((None, "ALMotion", "setStiffnesses",
+                 (list(ARM_JOINTS), float(cfg["arm_stiffness"]))))
     return plan
 
 

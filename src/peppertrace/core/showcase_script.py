@@ -7,6 +7,7 @@
       - wait_state: Robot_Connected_Idle       # an active state, or its last part (Tracking)
         timeout_s: 40
       - wait_allowed: START_DEMONSTRATE        # until the recorder would take the command
+      - wait_message: /skeletal_model/status   # until a message arrives on the topic
       - wait_s: "{record_s}"                   # sleep
       - find_recording: demo                   # LIST_DEMOS; the newest complete recording of
                                                # demo (made during this run) -> {recording}
@@ -23,8 +24,8 @@ import yaml
 
 from peppertrace.core import commands
 
-ACTIONS = ("send", "wait_state", "wait_allowed", "wait_s", "find_recording", "wait_replay_end",
-           "wait_silent")
+ACTIONS = ("send", "wait_state", "wait_allowed", "wait_message", "wait_s", "find_recording",
+           "wait_replay_end", "wait_silent")
 OPTIONS = {"timeout_s", "quiet_s"}
 PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 # Filled while the script runs, so they may be used before they have a value at load time.
@@ -140,9 +141,9 @@ def parse_script(data, source="the demo script", overrides=None):
                     raise ScriptError(f"{where}: {exc}") from None
         elif action == "wait_replay_end":
             value = None
-        elif action == "wait_silent":
+        elif action in ("wait_silent", "wait_message"):
             if not isinstance(value, str) or not value.startswith("/"):
-                raise ScriptError(f"{where}: wait_silent takes a global topic name")
+                raise ScriptError(f"{where}: {action} takes a global topic name")
         steps.append(Step(action, value,
                           _positive(raw.get("timeout_s", timeout), "timeout_s", where),
                           _positive(raw.get("quiet_s", 1.0), "quiet_s", where), n))

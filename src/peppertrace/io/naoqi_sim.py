@@ -106,6 +106,7 @@ class SimPepper:
 
     def angles(self, names):
         with self.lock:
+            self.ctl.step(self.clock())   # the sensors read now, not at the last tick
             pose = self.ctl.positions_dict()
         return [pose.get(n, OTHER_JOINTS_AT_REST.get(n, 0.0)) for n in names]
 

@@ -245,11 +245,18 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
     summary = write_report(out, run_bag, paths, extra={
         "video": str(video), "run_s": round(ran_s, 1), "mode": "gui" if gui else "scripted",
         "recording": result.get("recording"), "robot": robot,
-        **({"naoqi_face": face_report} if robot == "naoqi" else {}),
+        **(_naoqi_figures(face_report) if robot == "naoqi" else {}),
         "recording_bags": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out)
                            else str(p) for p in paths],
         "script_ok": result.get("ok")})
     return summary
+
+
+def _naoqi_figures(report):
+    """Through NAOqi there is no /pepper_sim/report: the face's own counts stand in."""
+    report = report or {}
+    return {"naoqi_face": report, "commands_clamped": report.get("clamped_angles"),
+            "commands_refused": report.get("refused_calls")}
 
 
 def _script_result(path, gui, log):

@@ -59,6 +59,14 @@ class DemoScript(RecorderClient):
                   and self.state["allowed"][step.value] is None,
                   f"{step.value} to be allowed", step.timeout_s)
 
+    def do_wait_message(self, step):
+        sub = rospy.Subscriber(step.value, rospy.AnyMsg, self._on_any, callback_args=step.value)
+        try:
+            self.wait(lambda: step.value in self.heard, f"a message on {step.value}",
+                      step.timeout_s)
+        finally:
+            sub.unregister()
+
     def do_wait_s(self, step):
         deadline = time.monotonic() + step.value
         while time.monotonic() < deadline and not rospy.is_shutdown():
