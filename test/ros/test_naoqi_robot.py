@@ -321,3 +321,47 @@ def test_the_recorder_drives_a_naoqi_robot(roscore, rospy_node, naoqi_face, tmp_
         state_sub.unregister()
         out = stop(proc)
     assert "Traceback" not in out, out[-3000:]
+
+
+def test_a_real_replay_reaches_the_robot_through_naoqi(connected, rospy_node, tmp_path):
+    """BagPlayer (lead-in from the robot's /joint_states, then the recording) -> ALMotion."""
+    import rosbag
+    from peppertrace.ros.player import BagPlayer
+
+    face, handler, _, _ = connected
+    rest = [REST_POSTURE[n] for n in LEFT_JOINTS]
+    recorded = []
+    for i in range(10):
+        q = list(rest)
+        q[0] = rest[0] - 0.8 - 0.01 * i
+        recorded.append((LEFT, trajectory(LEFT_JOINTS, [(q, 0.05)]), 100.0 + 0.05 * i))
+    last = list(rest)
+    last[0], last[1] = rest[0] - 1.0, 3.0                 # the roll beyond its limit
+    recorded.append((LEFT, trajectory(LEFT_JOINTS, [(recorded[-1][1].points[0].positions, 0.1),
+                                                    (last, 0.5)]), 100.6))
+    bag_path = tmp_path / "data" / "wave" / "demo_1_pepper_dcm_LeftArm_controller_command.bag"
+    bag_path.parent.mkdir(parents=True)
+    with rosbag.Bag(str(bag_path), "w") as bag:
+        for topic, msg, t in recorded:
+            bag.write(topic, msg, rospy_node.Time.from_sec(t))
+    posted = queue.Queue()
+    player = BagPlayer(tmp_path / "data", display=lambda *a: None, speed_fraction=0.5)
+    player.setup(lambda trigger, **k: posted.put(trigger))
+    states = States(rospy_node)
+    rec = player.resolve("wave")
+    deadline = time.monotonic() + 10
+    while not player.current_pose():
+        assert time.monotonic() < deadline, "the player never saw /joint_states from NAOqi"
+        time.sleep(0.02)
+    player.start(rec)
+    assert posted.get(timeout=30) == "replay_finished"
+    wait_until(lambda: any(c[1] == "angleInterpolation" for c in motion_calls(face)), 10,
+               "the recording's timed trajectory at ALMotion")
+    calls = motion_calls(face)
+    assert len(calls) > len(recorded)                    # the lead-in, then every message
+    check_safe(calls)
+    assert calls[-1][1] == "angleInterpolation"
+    final = [values[-1] for values in calls[-1][2][1]]
+    assert final[1] <= JOINT_LIMITS["LShoulderRoll"][1] < last[1]
+    states.wait(lambda q: all(abs(q[n] - v) < 1e-3 for n, v in zip(LEFT_JOINTS, final)),
+                timeout=15, what="the replay's last pose on /joint_states")
