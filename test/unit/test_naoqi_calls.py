@@ -112,6 +112,8 @@ def test_bad_naoqi_config_is_refused_with_the_fix():
         naoqi_cfg(lost_timeout_s=2.5)
     with pytest.raises(ValueError, match="speed_fraction.*\\(0, 1\\]"):
         naoqi_cfg(speed_fraction=1.5)
+    with pytest.raises(ValueError, match="rate_hz.*20..200 Hz"):
+        naoqi_cfg(rate_hz=10.0)
     with pytest.raises(ValueError, match="naoqi: unknown key 'prot'"):
         naoqi_cfg(prot=9559)
     assert naoqi_cfg()["port"] == 9559

@@ -175,9 +175,15 @@ def _port_number(value):
     return None if 1 <= value <= 65535 else "must be a port in 1..65535 (NAOqi's is 9559)"
 
 
+def _joint_states_rate(value):
+    if not math.isfinite(value) or not 20 <= value <= 200:
+        return "must be 20..200 Hz (the GUI, recorder and replay need /joint_states at 20 Hz)"
+    return None
+
+
 NAOQI_SCHEMA = _schema(NAOQI_DEFAULTS, {
     "port": _port_number, "connect_timeout_s": _above_zero, "call_timeout_s": _above_zero,
-    "lost_timeout_s": _lost_timeout, "rate_hz": _above_zero, "speed_fraction": _fraction,
+    "lost_timeout_s": _lost_timeout, "rate_hz": _joint_states_rate, "speed_fraction": _fraction,
     "posture_speed": _fraction, "arm_stiffness": lambda v: None if 0 <= v <= 1 else
     "must be a stiffness in 0..1"})
 SECTION_SCHEMAS = {"naoqi": NAOQI_SCHEMA}
