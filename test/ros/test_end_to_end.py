@@ -198,8 +198,10 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
     assert report["refused"] == 0 and report["clamped"] == 0, report
 
 
-def test_quick_demo_writes_a_complete_report(tmp_path):
-    """`python -m peppertrace.showcase.run --quick`: its own roscore, every summary key, the PNGs."""
+@pytest.mark.parametrize("robot", ["sim", "naoqi"])
+def test_quick_demo_writes_a_complete_report(tmp_path, robot):
+    """`python -m peppertrace.showcase.run --quick`: its own roscore, every summary key, the PNGs;
+    with --robot naoqi the same run through the NAOqi face and the naoqi robot handler."""
     assert VIDEO.exists(), "run 'make setup' (scripts/fetch_sample.py) for the sample video"
     out = tmp_path / "report"
     env = node_env(dict(os.environ))
@@ -209,7 +211,8 @@ def test_quick_demo_writes_a_complete_report(tmp_path):
     log = tmp_path / "demo.log"
     with open(log, "w") as f:
         proc = subprocess.run([sys.executable, "-m", "peppertrace.showcase.run", "--quick", "--headless",
-                               "--out", str(out)], env=env, stdout=f, stderr=subprocess.STDOUT,
+                               "--out", str(out), "--robot", robot], env=env, stdout=f,
+                              stderr=subprocess.STDOUT,
                               timeout=150, cwd=REPO)
     text = log.read_text()
     assert proc.returncode == 0, text[-3000:]
@@ -227,3 +230,8 @@ def test_quick_demo_writes_a_complete_report(tmp_path):
     bags = [out / b for b in summary["recording_bags"]]
     assert bags and all(b.is_file() and b.suffix == ".bag" for b in bags)
     assert (out / "logs").is_dir() and (out / "run.bag").is_file()
+    assert summary["robot"] == robot
+    if robot == "naoqi":   # ALMotion moved the face's arm, then DISCONNECT restored it
+        face = summary["naoqi_face"]
+        assert face["accepted"] > summary["commands_published"]
+        assert face["life"] == "solitary" and face["awake"] is True and face["awareness"]
