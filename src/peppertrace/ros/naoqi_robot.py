@@ -173,10 +173,12 @@ class NaoqiRobotHandler(RobotHandler):
                 self._close(session)
             self.post("connection_failed", reason=str(exc))
             return
-        except (RuntimeError, TimeoutError) as exc:
-            self._restore()
-            self._close(session)
-            self.post("connection_failed", reason=f"NAOqi at {url}: {exc}")
+        except Exception as exc:  # noqa: BLE001 -- whatever NAOqi answers, never a dead thread
+            if session is not None:
+                self._restore()
+                self._close(session)
+            self.post("connection_failed", reason=f"NAOqi at {url}: {exc}: check that it is "
+                      "a Pepper's NAOqi (2.5 or 2.9) or the simulated Pepper's NAOqi face")
             return
         self._start_ros()
         self.connected = True
@@ -205,7 +207,7 @@ class NaoqiRobotHandler(RobotHandler):
         s = self.section
         self._state_pub = rospy.Publisher(s["joint_states_topic"], JointState, queue_size=10)
         with self._cmd_lock:
-            self._forwarding = True
+            self._forwarding = not self._stop.is_set()
         self._subs = [rospy.Subscriber(s[f"{arm}_command_topic"], JointTrajectory,
                                        self._on_command, callback_args=arm, queue_size=20)
                       for arm in ("left", "right")]
@@ -236,7 +238,10 @@ class NaoqiRobotHandler(RobotHandler):
             else:
                 msg.velocity = [0.0] * len(angles)
             last, last_t = angles, now
-            self._state_pub.publish(msg)
+            try:
+                self._state_pub.publish(msg)
+            except rospy.ROSException:
+                return None   # rospy is shutting down: the node's end, not a lost robot
             self._stop.wait(max(0.0, period - (time.monotonic() - started)))
         return None
 
@@ -322,9 +327,9 @@ class NaoqiRobotHandler(RobotHandler):
         with self._lock:
             worker = self._worker
             self._worker = None
+        self._stop.set()
         with self._cmd_lock:
             self._forwarding = False
-        self._stop.set()
         if worker is not None and worker is not threading.current_thread():
             worker.join(self.section["connect_timeout_s"] + 4 * self.section["call_timeout_s"])
         self.connected = False
