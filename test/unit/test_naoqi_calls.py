@@ -180,3 +180,12 @@ def test_face_plays_a_choregraphe_bezier_export(robot):
     keys.append([[1.0, [3, -0.07, 0.0], [3, 0.07, 0.0]], [0.5, [3, -0.07, 0.0], [3, 0.07, 0.0]]])
     motion.angleInterpolationBezier(names, times, keys)
     assert motion.getAngles(names, True) == [pytest.approx(-0.5), pytest.approx(0.5)]
+
+
+def test_the_recorder_config_may_name_naoqi():
+    from peppertrace.core import recorder_config
+    from peppertrace.core.config import check_config
+    schema = {"robot": recorder_config.SCHEMA["robot"]}
+    assert check_config({"robot": "naoqi"}, schema)["robot"] == "naoqi"
+    with pytest.raises(ValueError, match="must be naoqi, pepper or sim"):
+        check_config({"robot": "nao"}, schema)

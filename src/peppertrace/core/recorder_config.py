@@ -61,8 +61,9 @@ SCHEMA = {
     "frame_timeout_s": (float, 1.0, "no frame for this long means the camera is lost", positive),
     "robot_config": (str, "robot.yaml", "robot handler configuration, relative to this file's "
                      "folder"),
-    "robot": ((str, type(None)), None, "override robot.yaml's `robot` (pepper or sim)",
-              lambda v: None if v in (None, "pepper", "sim") else "must be pepper or sim"),
+    "robot": ((str, type(None)), None, "override robot.yaml's `robot` (naoqi, pepper or sim)",
+              lambda v: None if v in (None, "naoqi", "pepper", "sim")
+              else "must be naoqi, pepper or sim"),
     "data_logger": (dict, {}, "spec table 4's data_logger.* keys (below)"),
     "replay": (dict, {}, "replay safety (below)"),
     "inputs": (dict, {"keyboard": {}}, "input handlers (below)"),
