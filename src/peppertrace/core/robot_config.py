@@ -31,7 +31,7 @@ NAOQI_DEFAULTS = {
     "call_timeout_s": 10.0,           # longest wait for one prepare or restore call
     "lost_timeout_s": 1.5,            # robot_lost when getAngles does not answer in this time
     "rate_hz": 50.0,                  # /joint_states from getAngles(names, True)
-    "joint_states_topic": "/joint_states",
+    "joint_states_topic": topics.JOINT_STATES,
     "left_command_topic": ARM_COMMAND_TOPICS["left"],
     "right_command_topic": ARM_COMMAND_TOPICS["right"],
     "speed_fraction": 1.0,            # the safety rule's speed cap before ALMotion

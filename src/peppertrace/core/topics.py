@@ -30,7 +30,8 @@ CONTRACT = (
     (LEFT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (RIGHT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (JOINT_ANGLES, "sensor_msgs/JointState (the ten commanded angles)", "skeletal_model"),
-    (JOINT_STATES, "sensor_msgs/JointState", "robot (pepper_sim)"),
+    (JOINT_STATES, "sensor_msgs/JointState",
+     "robot (pepper_sim, or the naoqi handler from ALMotion.getAngles)"),
     (SKELETON_FEED, "sensor_msgs/Image (bgr8, skeleton drawn; header = the camera image's, as "
                     "the command made from it)", "skeletal_model"),
     (GUI_COMMANDS, "std_msgs/String (grammar in core/commands.py)",
