@@ -1,11 +1,10 @@
 """pepper_naoqi_sim executable: the simulated Pepper's NAOqi face (peppertrace.io.naoqi_face).
 
-Not a ROS node: a qi service that NAOqi clients (the naoqi robot handler) connect to; it runs
-from nodes/ so that roslaunch can start it (launch/pepper_naoqi_sim.launch).
+Not a ROS node: a qi service on a local port, so that the naoqi robot handler (and any NAOqi
+script) can be run without a robot. Kept in ros/nodes so every executable has one home.
 """
-import sys
+from peppertrace.io import naoqi_face
 
-from peppertrace.io.naoqi_face import main
 
-if __name__ == "__main__":
-    sys.exit(main())
+def main(argv=None):
+    return naoqi_face.main(argv)
