@@ -14,13 +14,17 @@ def _touch(path, text="x"):
     return path
 
 
-@pytest.mark.parametrize("name", ["unit_test", "demo-2", "wave.v1", "Grüße"])
+@pytest.mark.parametrize("name", ["unit_test", "demo-2", "wave.v1", "_x", "A" * 100])
 def test_good_names_pass(name):
     assert lib.check_name(name) == name
 
 
 @pytest.mark.parametrize("name", ["", "a/b", "..", "a..b", "../x", "/abs", ".hidden", "-rf",
-                                  "a\\b", "a b", "x" * 101, None, 3, "a\x00b"])
+                                  "a\\b", "a b", "x" * 101, None, 3, "a\x00b",
+                                  # Unicode letters and look-alikes: fullwidth 'ａ', Cyrillic 'а'
+                                  "Grüße", "\uff41bc", "\u0430bc", "\u0661\u0662",
+                                  "\u6f22" * 100,          # 100 CJK characters = 300 bytes
+                                  "abc\n", "abc\r", "abc\t", "ab\u200bc", ".trash"])
 def test_bad_names_refused_with_the_rule(name):
     with pytest.raises(InterfaceError, match="not allowed: use"):
         lib.check_name(name)

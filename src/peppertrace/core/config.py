@@ -19,6 +19,7 @@ replaced by its default.
 ``describe(schema)`` renders the schema as a Markdown table for the README.
 """
 import difflib
+import math
 import os
 
 import yaml
@@ -99,6 +100,10 @@ def check_config(data, schema, source="<config>"):
         wants_float = t is float or (isinstance(t, tuple) and float in t and int not in t)
         if wants_float and isinstance(value, int):
             value = float(value)
+        if isinstance(value, float) and not math.isfinite(value):
+            # .inf or .nan would switch a limit or a timeout off, and fail far from here.
+            raise ConfigError(f"{source}: key {key!r} = {value!r}: must be a finite number "
+                              f"({description}): write e.g. '{key}: {_example(t, default)}'")
         if check is not None:
             problem = check(value)
             if problem:
@@ -118,24 +123,67 @@ def _example(t, default):
     return {str: "text", int: "1", float: "1.0", bool: "true", list: "[]", dict: "{}"}.get(first, "...")
 
 
-def load_config(path, schema):
-    """Read and check a YAML/JSON configuration file; see the module docstring."""
-    path = os.fspath(path)
-    if not os.path.exists(path):
-        raise ConfigError(f"{path}: configuration file not found: check the path, or copy the "
-                          f"default from the package's config/ folder")
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses a key given twice in one mapping (YAML's own rule, which
+    PyYAML does not enforce: the later value would silently win)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key_node, _ in node.value:
+                try:
+                    key = self.construct_object(key_node, deep=True)
+                    hash(key)
+                except (TypeError, yaml.YAMLError):
+                    continue  # the base class reports an unusable key
+                if key in seen:
+                    raise ConfigError(
+                        f"duplicate key {key!r} at line {key_node.start_mark.line + 1} (first "
+                        f"at line {seen[key] + 1}): keep one of them")
+                seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+def parse_yaml(text, source="<config>"):
+    """yaml.safe_load with duplicate keys refused; ConfigError naming the source and line."""
     try:
-        with open(path, encoding="utf-8") as f:
-            data = yaml.safe_load(f)
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the configuration file ({exc.strerror}): "
-                          f"check its permissions") from exc
+        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 -- a SafeLoader subclass
+    except ConfigError as exc:
+        raise ConfigError(f"{source}: {exc}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(f"{path}: not valid YAML/JSON{where} ({getattr(exc, 'problem', exc)}): "
-                          f"fix the syntax there") from exc
-    return check_config(data, schema, source=path)
+        raise ConfigError(f"{source}: not valid YAML/JSON{where} "
+                          f"({getattr(exc, 'problem', None) or exc}): fix the syntax there") from None
+    except RecursionError:
+        raise ConfigError(f"{source}: nested too deeply to read: flatten it") from None
+
+
+def read_yaml_file(path, what="configuration file"):
+    """Read a UTF-8 YAML file; every failure is a ConfigError naming the file and the fix."""
+    path = os.fspath(path)
+    try:
+        with open(path, "rb") as f:
+            raw = f.read()
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: cannot read the {what}: file not found: check the path, "
+                          "or copy the default from the package's config/ folder") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror or exc}): check "
+                          "that it is a readable file") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise ConfigError(f"{path}: the {what} is not UTF-8 text (byte 0x{raw[exc.start]:02x} "
+                          f"at line {line}): save it as UTF-8") from None
+    return parse_yaml(text, source=path)
+
+
+def load_config(path, schema):
+    """Read and check a YAML/JSON configuration file; see the module docstring."""
+    path = os.fspath(path)
+    return check_config(read_yaml_file(path), schema, source=path)
 
 
 def defaults(schema):
@@ -153,13 +201,20 @@ def describe(schema):
     return "\n".join(rows)
 
 
-# Small checks shared by schemas.
+# Small checks shared by schemas (non-finite floats are refused before these run).
 def positive(value):
     return None if value > 0 else "must be greater than 0: use a positive value"
 
 
 def non_negative(value):
     return None if value >= 0 else "must not be negative"
+
+
+def fraction(value):
+    """A fraction of a limit: more than 1 would lift the limit itself."""
+    if not 0 < value <= 1:
+        return "must be a fraction in (0, 1] of the limit: use e.g. 0.5"
+    return None
 
 
 def one_of(*choices):

@@ -1,8 +1,10 @@
 """The demonstration library on disk: `<data_dir>/<demo_name>/demo_<N>_<what>.bag`.
 
 Pure filesystem logic (no rosbag): naming, the next free recording number, listing, deleting
-and renaming. Every path built from user input is checked to stay inside data_dir, because
-names arrive from the /gui/commands topic, which anyone on the ROS network can publish to.
+(into `<data_dir>/.trash/`) and renaming. Every path built from user input is checked to stay
+inside data_dir, because names arrive from the /gui/commands topic, which anyone on the ROS
+network can publish to; for the same reason a delete is only a move into the trash, which
+`purge_trash` empties after a configured number of days.
 Reading a bag's index (duration, topics) is the ROS side's job; it comes in as `info_of`.
 """
 import os
@@ -13,21 +15,27 @@ from pathlib import Path
 
 from peppertrace.core.interfaces import InterfaceError
 
-# A word of letters, digits, '_', '-' and '.', not starting with '.', so it can never be a
-# path, a parent reference or a hidden file.
-_NAME = re.compile(r"^[^\W][\w.-]{0,99}$")
+# ASCII letters, digits, '_', '-' and '.', not starting with '.' or '-', so it can never be a
+# path, a parent reference, a hidden file or an option, and never looks like another name
+# (Unicode look-alikes). ASCII also makes 100 characters 100 bytes, under every file
+# system's 255. Used with fullmatch: '$' would let a trailing newline through.
+NAME_MAX = 100
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,%d}" % (NAME_MAX - 1), re.ASCII)
+TRASH = ".trash"
+# A trash entry: `<seconds since the epoch>_<demo name>[_<n>]`, made by `delete_demo` only.
+_TRASH_ENTRY = re.compile(r"(?P<stamp>[0-9]{1,12})_(?P<name>.+)", re.ASCII)
 # demo_<N>_<what>.bag, also while rosbag still writes it (.bag.active) or after a crash.
 BAG_FILE = re.compile(r"^demo_(?P<index>[1-9][0-9]{0,8})_(?P<what>.+?)\.bag(?P<active>\.active)?$")
 _INDEXED = re.compile(r"^demo_(?P<index>[1-9][0-9]{0,8})_")
 _RECORDING_REF = re.compile(r"^(?P<name>[^/]+)/demo_(?P<index>[1-9][0-9]{0,8})$")
 
-NAME_RULE = ("1 to 100 letters, digits, '_', '-' or '.', not starting with '.' or '-' "
-             "and without '..'")
+NAME_RULE = (f"1 to {NAME_MAX} ASCII letters, digits, '_', '-' or '.', not starting with "
+             "'.' or '-' and without '..'")
 
 
 def check_name(name, what="demo name"):
     """Return `name` if it is a safe single directory name, else raise InterfaceError."""
-    if not isinstance(name, str) or not _NAME.match(name) or ".." in name or name[0] == "-":
+    if not isinstance(name, str) or not _NAME.fullmatch(name) or ".." in name:
         shown = repr(name) if len(repr(name)) <= 60 else repr(name)[:57] + "..."
         raise InterfaceError(f"{what} {shown} is not allowed: use {NAME_RULE}")
     return name
@@ -132,7 +140,7 @@ def recordings_in(directory, demo=None, info_of=None):
     except (FileNotFoundError, NotADirectoryError):
         return []
     for entry in entries:
-        m = BAG_FILE.match(entry)
+        m = BAG_FILE.fullmatch(entry)
         path = directory / entry
         if not m or not path.is_file() or path.is_symlink():
             continue
@@ -181,7 +189,7 @@ def list_demos(data_dir, info_of=None):
         return []
     for entry in entries:
         path = root / entry
-        if not path.is_dir() or path.is_symlink() or not _NAME.match(entry):
+        if not path.is_dir() or path.is_symlink() or not _NAME.fullmatch(entry):
             continue
         recordings = recordings_in(path, entry, info_of)
         if recordings:
@@ -191,7 +199,7 @@ def list_demos(data_dir, info_of=None):
 
 def parse_ref(ref):
     """`<demo>` or `<demo>/demo_<N>` -> (demo, N or None), names checked."""
-    m = _RECORDING_REF.match(ref) if isinstance(ref, str) else None
+    m = _RECORDING_REF.fullmatch(ref) if isinstance(ref, str) else None
     if m:
         return check_name(m.group("name")), int(m.group("index"))
     return check_name(ref), None
@@ -205,11 +213,38 @@ def latest_recording(data_dir, name, index=None):
     return recordings[-1] if recordings else None
 
 
-def delete_demo(data_dir, ref):
-    """Delete a demo (`name`) or one recording (`name/demo_<N>`); returns the deleted paths.
+def trash_dir(data_dir):
+    return _root(data_dir) / TRASH
 
-    Only bag files of the library's own naming are removed, and the directory only once
-    empty, so a mistyped data_dir cannot wipe someone's other files.
+
+def _trash_entry(data_dir, name, now):
+    """A new, empty folder in the trash for one delete of demo `name`."""
+    trash = trash_dir(data_dir)
+    try:
+        trash.mkdir(exist_ok=True)
+        if trash.is_symlink() or not trash.is_dir():
+            raise InterfaceError(f"{trash} is not a folder: move it away so deleted demos "
+                                 "can be kept there")
+        base = f"{int(now)}_{name}"
+        for n in range(1000):
+            entry = trash / (base if n == 0 else f"{base}_{n}")
+            try:
+                entry.mkdir()
+                return entry
+            except FileExistsError:
+                continue
+    except OSError as exc:
+        raise InterfaceError(f"cannot use the trash folder {trash} ({exc.strerror}): check "
+                             "that data_dir is writable") from None
+    raise InterfaceError(f"too many deletes of {name!r} this second: try again")
+
+
+def delete_demo(data_dir, ref, now=None):
+    """Move a demo (`name`) or one recording (`name/demo_<N>`) into `<data_dir>/.trash/`.
+
+    Returns the paths moved (where they were). Only bag files of the library's own naming
+    are moved, and the demo's directory is removed only once empty, so a mistyped data_dir
+    cannot take someone's other files. Nothing is destroyed here: `purge_trash` does that.
     """
     name, index = parse_ref(ref)
     directory = demo_dir(data_dir, name)
@@ -224,17 +259,46 @@ def delete_demo(data_dir, ref):
     if any(r.active for r in recordings):
         raise InterfaceError(f"{ref!r} is still being written (.bag.active): stop the "
                              "recording first, or restart the recorder to recover it")
-    deleted = []
+    entry = _trash_entry(data_dir, name, time.time() if now is None else now)
+    moved = []
     for rec in recordings:
         for p in rec.paths:
-            inside(data_dir, p).unlink()
-            deleted.append(p)
+            os.rename(inside(data_dir, p), entry / p.name)
+            moved.append(p)
     if index is None or not recordings_in(directory, name):
         try:
             directory.rmdir()
         except OSError:
-            pass  # other files are in there: they are not ours to delete
-    return deleted
+            pass  # other files are in there: they are not ours to move
+    return moved
+
+
+def purge_trash(data_dir, days, now=None):
+    """Destroy trash entries deleted more than `days` ago; returns the entries removed.
+
+    Only entries `delete_demo` made are touched, and inside them only the library's bag
+    files (the entry folder goes once empty).
+    """
+    trash = trash_dir(data_dir)
+    if days is None or trash.is_symlink() or not trash.is_dir():
+        return []
+    limit = (time.time() if now is None else now) - days * 86400.0
+    removed = []
+    for entry in sorted(os.listdir(trash)):
+        m = _TRASH_ENTRY.fullmatch(entry)
+        path = trash / entry
+        if not m or int(m.group("stamp")) > limit or path.is_symlink() or not path.is_dir():
+            continue
+        for child in os.listdir(path):
+            target = path / child
+            if BAG_FILE.match(child) and target.is_file() and not target.is_symlink():
+                target.unlink()
+        try:
+            path.rmdir()
+        except OSError:
+            continue  # something else was put there: leave it for a person
+        removed.append(path)
+    return removed
 
 
 def rename_demo(data_dir, old, new):

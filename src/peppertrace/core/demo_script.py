@@ -18,9 +18,8 @@ A step is one mapping with exactly one action key and optional `timeout_s` / `qu
 import re
 from dataclasses import dataclass, field
 
-import yaml
-
 from peppertrace.core import commands
+from peppertrace.core.config import ConfigError, read_yaml_file
 
 ACTIONS = ("send", "wait_state", "wait_s", "find_recording", "wait_replay_end", "wait_silent")
 OPTIONS = {"timeout_s", "quiet_s"}
@@ -145,13 +144,9 @@ def parse_script(data, source="the demo script", overrides=None):
 
 def load_script(path, overrides=None):
     try:
-        with open(path, encoding="utf-8") as f:
-            data = yaml.safe_load(f)
-    except OSError as exc:
-        raise ScriptError(f"cannot read the demo script {path} ({exc.strerror}): pass "
-                          "script:=<file>") from None
-    except yaml.YAMLError as exc:
-        raise ScriptError(f"{path}: not valid YAML ({exc})") from None
+        data = read_yaml_file(path, "demo script (script:=<file>)")
+    except ConfigError as exc:
+        raise ScriptError(str(exc)) from None
     return parse_script(data, str(path), overrides)
 
 

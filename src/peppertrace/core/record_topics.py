@@ -30,6 +30,10 @@ KINDS = MappingProxyType({
 
 ARM_COMMAND_ROLES = ("left_arm_command", "right_arm_command")
 
+# Each topic is one `rosbag record` process: a cap keeps a RECORD[...] from anyone on the ROS
+# network from starting hundreds (data_logger.max_record_topics changes it).
+MAX_RECORD_TOPICS = 32
+
 # ROS graph resource names: segments start with a letter, then letters, digits, '_'.
 _TOPIC = re.compile(r"^/[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
 
@@ -60,8 +64,9 @@ def check_topic(name):
     return name.strip()
 
 
-def resolve_selection(selection, topics=None):
-    """Kinds and topic names -> the ordered list of distinct topics to record."""
+def resolve_selection(selection, topics=None, max_topics=MAX_RECORD_TOPICS):
+    """Kinds and topic names -> the ordered list of distinct topics to record (at most
+    `max_topics` of them)."""
     roles = topic_roles(topics)
     if isinstance(selection, str):
         selection = [selection]
@@ -70,12 +75,20 @@ def resolve_selection(selection, topics=None):
     if not items:
         raise InterfaceError("nothing to record: name at least one of "
                              f"{', '.join(KINDS)} or a topic, e.g. RECORD[estimated_angles]")
+    if len(items) > max_topics:
+        raise InterfaceError(f"RECORD names {len(items)} kinds or topics; at most "
+                             f"{max_topics} can be recorded at once (one rosbag record each): "
+                             "name fewer, or raise data_logger.max_record_topics")
     resolved = []
     for item in items:
         names = ([roles[r] for r in KINDS[item]] if item in KINDS else [check_topic(item)])
         for name in names:
             if name not in resolved:
                 resolved.append(name)
+    if len(resolved) > max_topics:
+        raise InterfaceError(f"RECORD[{', '.join(items)[:200]}] means {len(resolved)} topics; "
+                             f"at most {max_topics} can be recorded at once (one rosbag record "
+                             "each): name fewer, or raise data_logger.max_record_topics")
     return resolved
 
 

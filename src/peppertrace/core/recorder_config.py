@@ -5,8 +5,10 @@ so a wrong key names its section: `config/demonstration_recorder.yaml: data_logg
 """
 import os
 
-from .config import REQUIRED, ConfigError, check_config, load_config, one_of, positive, ros_name
-from .record_topics import DEFAULT_TOPICS, KINDS
+from .config import (REQUIRED, ConfigError, check_config, fraction, load_config, one_of,
+                     positive, ros_name)
+from .interfaces import InterfaceError
+from .record_topics import DEFAULT_TOPICS, KINDS, MAX_RECORD_TOPICS, resolve_selection
 
 
 def _kinds_or_topics(value):
@@ -29,13 +31,21 @@ DATA_LOGGER = {
     "demo_name": (str, "demo", "folder inside data_dir for recordings without a name"),
     "topics": (dict, {}, "topic names per role, overriding the defaults "
                f"({', '.join(f'{k}={v}' for k, v in DEFAULT_TOPICS.items())})", _roles),
+    "max_record_topics": (int, MAX_RECORD_TOPICS, "most topics one recording may hold (one "
+                          "`rosbag record` process each); RECORD[...] naming more is refused",
+                          lambda v: None if 1 <= v <= 1000 else "must be from 1 to 1000"),
+    "purge_trash_days": ((float, type(None)), None, "DELETE_DEMO moves a demo into "
+                         "data_dir/.trash/; trash older than this many days is emptied at start "
+                         "and after each delete (null: never)",
+                         lambda v: None if v is None else positive(v)),
 }
 
 REPLAY = {
     "lead_in_speed_fraction": (float, 0.2, "speed of the minimum-jerk move to a replay's first "
-                               "pose, as a fraction of each joint's maximum", positive),
-    "speed_fraction": (float, 1.0, "speed limit on replayed arm commands (fraction of max)",
-                       positive),
+                               "pose, as a fraction of each joint's maximum, in (0, 1]",
+                               fraction),
+    "speed_fraction": (float, 1.0, "speed limit on replayed arm commands (fraction of max), "
+                       "in (0, 1]", fraction),
 }
 
 INPUTS = {
@@ -74,7 +84,12 @@ def load(path):
     cfg = load_config(path, SCHEMA)
     for key, schema in (("data_logger", DATA_LOGGER), ("replay", REPLAY), ("inputs", INPUTS)):
         cfg[key] = check_config(cfg[key], schema, source=f"{path}: {key}")
-    cfg["data_logger"]["data_dir"] = os.path.expanduser(cfg["data_logger"]["data_dir"])
+    dl = cfg["data_logger"]
+    try:
+        resolve_selection(dl["topics_list"], dl["topics"], dl["max_record_topics"])
+    except InterfaceError as exc:
+        raise ConfigError(f"{path}: data_logger: topics_list: {exc}") from None
+    dl["data_dir"] = os.path.expanduser(dl["data_dir"])
     return cfg
 
 

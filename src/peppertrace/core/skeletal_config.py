@@ -7,8 +7,8 @@ to: frames of another size get the intrinsics scaled. CameraInfo, when published
 """
 import os
 
-from .config import (REQUIRED, ConfigError, check_config, load_config, non_negative, one_of,
-                     positive, ros_name)
+from .config import (REQUIRED, ConfigError, check_config, fraction, load_config, non_negative,
+                     one_of, positive, ros_name)
 from .depth import intrinsics_from_matrix
 
 MODELS = ("lite", "full", "heavy")
@@ -87,8 +87,8 @@ SCHEMA = {
                      positive),
     "filter": (str, "mean", "filter on the ten angles (FILTER,<name> changes it at run time)"),
     "filter_params": (dict, {}, "parameters of the filters, passed to the filter registry"),
-    "speed_fraction": (float, 0.5, "fraction of Pepper's joint speed limits commands may use",
-                       lambda v: None if 0 < v <= 1 else "must be in (0, 1]"),
+    "speed_fraction": (float, 0.5, "fraction of Pepper's joint speed limits commands may use, "
+                       "in (0, 1]", fraction),
     "feed_rate_hz": (float, 15.0, "rate of the skeleton image feed", positive),
     "camera_timeout_s": (float, 1.0, "frames missing this long report camera_lost", positive),
     "command_time_s": (float, 0.0,

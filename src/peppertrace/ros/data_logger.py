@@ -21,7 +21,8 @@ import rosgraph
 
 from peppertrace.core import demo_library as lib
 from peppertrace.core.interfaces import DataLogger, InterfaceError
-from peppertrace.core.record_topics import arm_command_topics, resolve_selection, topic_roles
+from peppertrace.core.record_topics import (MAX_RECORD_TOPICS, arm_command_topics,
+                                            resolve_selection, topic_roles)
 from peppertrace.ros.bag_info import message_count
 
 COMPONENT = "Data Logger"
@@ -90,7 +91,7 @@ class RosbagDataLogger(DataLogger):
 
     def __init__(self, data_dir, demo_name="demo", topics_list=None, topics=None, display=None,
                  chunksize_kb=16, start_timeout_s=10.0, connect_timeout_s=3.0,
-                 stop_timeout_s=10.0):
+                 stop_timeout_s=10.0, max_topics=MAX_RECORD_TOPICS):
         self.data_dir = Path(data_dir).expanduser()
         self.demo_name = lib.check_name(demo_name, "data_logger.demo_name")
         self.roles = topic_roles(topics)
@@ -100,7 +101,9 @@ class RosbagDataLogger(DataLogger):
         self.start_timeout_s = start_timeout_s
         self.connect_timeout_s = connect_timeout_s
         self.stop_timeout_s = stop_timeout_s
-        self.selection = resolve_selection(topics_list, self.roles) if topics_list else []
+        self.max_topics = int(max_topics)
+        self.selection = (resolve_selection(topics_list, self.roles, self.max_topics)
+                          if topics_list else [])
         self._recorders = []
         self._lock = threading.Lock()
         self._monitor = None
@@ -135,7 +138,7 @@ class RosbagDataLogger(DataLogger):
         return self.last_ref
 
     def set_topics(self, selection):
-        self.selection = resolve_selection(selection, self.roles)
+        self.selection = resolve_selection(selection, self.roles, self.max_topics)
         return list(self.selection)
 
     def records_arm_commands(self):

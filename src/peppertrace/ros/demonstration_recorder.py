@@ -8,11 +8,10 @@ import sys
 from pathlib import Path
 
 import rospy
-import yaml
 from std_msgs.msg import String
 
 from peppertrace.core import commands, recorder_config
-from peppertrace.core.config import ConfigError
+from peppertrace.core.config import ConfigError, read_yaml_file
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.statechart.loader import StatechartError
@@ -39,7 +38,8 @@ class DemonstrationRecorder:
                                              cfg["demos_topic"])
         show = self.display.show
         self.logger = RosbagDataLogger(dl["data_dir"], dl["demo_name"], dl["topics_list"],
-                                       dl["topics"], display=show)
+                                       dl["topics"], display=show,
+                                       max_topics=dl["max_record_topics"])
         self.player = BagPlayer(dl["data_dir"], dl["topics"], display=show,
                                 speed_fraction=cfg["replay"]["lead_in_speed_fraction"],
                                 replay_speed_fraction=cfg["replay"]["speed_fraction"])
@@ -48,7 +48,7 @@ class DemonstrationRecorder:
                                                cfg["color_image_topic"],
                                                cfg["skeletal_model_events_topic"],
                                                frame_timeout_s=cfg["frame_timeout_s"])
-        self.library = RosDemoLibrary(dl["data_dir"])
+        self.library = RosDemoLibrary(dl["data_dir"], dl["purge_trash_days"], display=show)
         self.chart = DemonstrationModel.start(self.robot, self.logger, self.player,
                                               self.skeletal, self.display, library=self.library)
         self.inputs = make_input_handlers(
@@ -58,13 +58,10 @@ class DemonstrationRecorder:
 
     def _robot_config(self, config_path):
         path = Path(config_path).parent / self.cfg["robot_config"]
-        try:
-            values = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except OSError as exc:
-            raise ConfigError(f"{path}: cannot read the robot configuration ({exc.strerror}): "
-                              "set robot_config to a file next to this one") from None
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{path}: not valid YAML ({exc}): fix the syntax") from None
+        values = read_yaml_file(path, "robot configuration (robot_config)") or {}
+        if not isinstance(values, dict):
+            raise ConfigError(f"{path}: the robot configuration must be a mapping of key: "
+                              "value pairs")
         if self.cfg["robot"]:
             values["robot"] = self.cfg["robot"]
         iface = rospy.get_param("~network_interface", "")
