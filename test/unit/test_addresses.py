@@ -1,7 +1,7 @@
 """CONNECT's robot address is checked before anything starts."""
 import pytest
 
-from peppertrace.core.addresses import validate_robot_address
+from peppertrace.core.addresses import parse_port, validate_robot_address
 
 
 @pytest.mark.parametrize("ip, port, expected", [
@@ -29,10 +29,29 @@ def test_accepted(ip, port, expected):
     ("192.168.1.10", None, "not a whole number"),
     ("192.168.1.10", 0, "outside 1..65535"),
     ("192.168.1.10", 70000, "outside 1..65535"),
-    ("192.168.1.10", -1, "not a whole number"),
+    ("192.168.1.10", -1, "outside 1..65535"),
+    ("192.168.1.10", "-1", "not a whole number"),
     ("192.168.1.10", True, "not a whole number"),
 ])
 def test_refused_with_a_message_saying_what_to_do(ip, port, words):
     with pytest.raises(ValueError, match=words) as info:
         validate_robot_address(ip, port)
     assert "CONNECT,<ip>,<port>" in str(info.value)
+
+
+# int() takes all of these as 9559; a port is written with the ASCII digits only.
+LOOSE_PORTS = ["+9559", "9_559", "\u0669\u0665\u0665\u0669", "\uff19\uff15\uff15\uff19",
+               "9559.0", "0x2557", "9 559", "\u0e59\u0e55\u0e55\u0e59", "", "95590", 9559.0]
+
+
+@pytest.mark.parametrize("port", LOOSE_PORTS)
+def test_loose_ports_do_not_parse(port):
+    with pytest.raises(ValueError, match="CONNECT,<ip>,<port>"):
+        parse_port(port)
+    with pytest.raises(ValueError):
+        validate_robot_address("192.168.1.10", port)
+
+
+@pytest.mark.parametrize("port, value", [("9559", 9559), (" 1 ", 1), ("65535", 65535), (80, 80)])
+def test_plain_ports_parse(port, value):
+    assert parse_port(port) == value

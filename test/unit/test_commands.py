@@ -38,8 +38,8 @@ def test_accepted_forms(text, expected):
     ("", "empty command"),
     ("HELLO", "unknown command 'HELLO'"),
     ("CONNECT", "missing robot address"),
-    ("CONNECT,1.2.3.4,port", "port 'port' is not a number"),
-    ("CONNECT,1.2.3.4,70000", "outside 1-65535"),
+    ("CONNECT,1.2.3.4,port", "port 'port' is not a whole number"),
+    ("CONNECT,1.2.3.4,70000", "outside 1..65535"),
     ("CONNECT,1.2.3.4,9559,9", "too many fields"),
     ("DISCONNECT,now", "takes no arguments"),
     ("RECORD[]", "nothing to record"),
@@ -106,3 +106,10 @@ def test_random_strings_parse_or_fail_cleanly(text):
         value = cmd.args.get(key)
         if value is not None:
             assert "/" not in value and ".." not in value
+
+
+@pytest.mark.parametrize("port", ["+9559", "9_559", "\u0669\u0665\u0665\u0669",
+                                  "\uff19\uff15\uff15\uff19", "0x2557"])
+def test_connect_refuses_loose_ports(port):
+    with pytest.raises(CommandError, match="not a whole number"):
+        parse(f"CONNECT,192.168.1.10,{port}")

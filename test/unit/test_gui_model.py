@@ -82,8 +82,11 @@ def test_command_strings_are_the_grammars():
     assert model.connect_command(" 172.29.111.230 ", "5995") == "CONNECT,172.29.111.230,5995"
     assert model.connect_command("pepper.local", "9559") == "CONNECT,pepper.local,9559"
     assert model.connect_command("sim", "9559") == "CONNECT,sim,9559"
-    with pytest.raises(ValueError, match="port '0'"):
+    with pytest.raises(ValueError, match="port 0 is outside"):
         model.connect_command("1.2.3.4", "0")
+    for loose in ("+9559", "9_559", "\u0669\u0665\u0665\u0669"):
+        with pytest.raises(ValueError, match="not a whole number"):
+            model.connect_command("1.2.3.4", loose)
     with pytest.raises(ValueError, match="robot IP"):
         model.connect_command("1.2.3.4,5", "9559")
     assert model.record_command(["camera", "estimated_angles"]) == \
@@ -346,6 +349,9 @@ def test_launch_overrides():
     assert gui_config.apply_overrides(cfg, robot_port=5995)["robot_port"] == 5995
     with pytest.raises(gui_config.ConfigError, match="robot_port:=95x9 is not a port"):
         gui_config.apply_overrides(cfg, robot_port="95x9")
+    for loose in ("+9559", "9_559", "\u0669\u0665\u0665\u0669"):
+        with pytest.raises(gui_config.ConfigError, match="is not a port"):
+            gui_config.apply_overrides(cfg, robot_port=loose)
     assert cfg["robot_ip"] == "sim"  # the original is left alone
 
 

@@ -48,12 +48,27 @@ def validate_robot_address(ip, port):
     return host, _port(port)
 
 
-def _port(port):
-    text = "" if port is None else str(port).strip()
-    if isinstance(port, bool) or not text.isdigit():
-        raise ValueError(f"robot port '{text}' is not a whole number: {_USAGE} "
-                         f"(NAOqi's port is 9559)")
-    value = int(text)
+# Plain ASCII decimal digits only: int() alone also takes '+9559', '9_559' and other
+# scripts' digits ('\u0669\u0665\u0665\u0669'), which are not how a port is written.
+_PORT = re.compile(r"[0-9]{1,5}", re.ASCII)
+
+
+def parse_port(port):
+    """A TCP port from an int or its decimal text (ASCII digits, 1..65535); ValueError saying
+    what is wrong otherwise."""
+    if isinstance(port, int) and not isinstance(port, bool):
+        value = port
+    else:
+        text = port.strip() if isinstance(port, str) else ""
+        if not _PORT.fullmatch(text):
+            shown = "".join(c if c.isprintable() and c.isascii() else "?"
+                            for c in str(port)[:20])
+            raise ValueError(f"robot port '{shown}' is not a whole number (write it with the "
+                             f"digits 0-9): {_USAGE} (NAOqi's port is 9559)")
+        value = int(text)
     if not 1 <= value <= 65535:
         raise ValueError(f"robot port {value} is outside 1..65535: {_USAGE} (NAOqi's port is 9559)")
     return value
+
+
+_port = parse_port

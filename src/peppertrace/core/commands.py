@@ -16,6 +16,7 @@ accepted forms.
 import re
 from dataclasses import dataclass, field
 
+from .addresses import parse_port
 from .demo_library import check_name
 from .interfaces import InterfaceError
 
@@ -85,12 +86,9 @@ def valid_name(name, what="name"):
 
 def _port(text, raw):
     try:
-        port = int(raw, 10)
-    except ValueError:
-        _fail(text, f"port '{_printable(raw)[:20]}' is not a number; use {FORMS['CONNECT']}")
-    if not 1 <= port <= 65535:
-        _fail(text, f"port {port} is outside 1-65535; Pepper's NAOqi listens on 9559")
-    return port
+        return parse_port(raw)
+    except ValueError as exc:
+        _fail(text, str(exc))
 
 
 def parse(text):

@@ -8,6 +8,7 @@ import os
 
 from peppertrace.core.config import (ConfigError, check_config, describe as describe_schema,
                                      load_config, positive, ros_name)
+from peppertrace.core.addresses import parse_port
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.record_topics import KINDS
 from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
@@ -143,10 +144,11 @@ def apply_overrides(config, source="launch argument", **values):
         if not text:
             continue
         if key == "robot_port":
-            if not text.isdigit() or not 1 <= int(text) <= 65535:
-                raise ConfigError(f"{source} robot_port:={text} is not a port: use a number "
-                                  "from 1 to 65535 (NAOqi listens on 9559)")
-            out[key] = int(text)
+            try:
+                out[key] = parse_port(value)
+            except ValueError:
+                raise ConfigError(f"{source} robot_port:={text[:20]} is not a port: use a "
+                                  "number from 1 to 65535 (NAOqi listens on 9559)") from None
         elif key == "data_dir":
             out[key] = os.path.expanduser(text)
         else:

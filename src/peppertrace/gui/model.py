@@ -10,7 +10,7 @@ import re
 from dataclasses import dataclass, field
 
 from peppertrace.core import commands
-from peppertrace.core.addresses import SIM_ADDRESS
+from peppertrace.core.addresses import SIM_ADDRESS, parse_port
 from peppertrace.core.commands import Command, CommandError, format_command
 from peppertrace.core.demo_library import topic_to_what
 from peppertrace.core.filters import filter_names as _registry
@@ -45,10 +45,7 @@ def connect_command(ip, port):
         if not re.fullmatch(r"[A-Za-z0-9.-]+", ip):
             raise ValueError(f"robot IP '{ip}' is neither an IP address nor a host name: "
                              "enter an address like 192.168.1.10") from None
-    if not port.isdigit() or not 1 <= int(port) <= 65535:
-        raise ValueError(f"robot port '{port}' is not a number from 1 to 65535: "
-                         "NAOqi listens on 9559 by default")
-    return _checked(Command("CONNECT", {"ip": ip, "port": int(port)}))
+    return _checked(Command("CONNECT", {"ip": ip, "port": parse_port(port)}))
 
 
 def record_command(kinds):
