@@ -13,6 +13,7 @@ A command maps to a statechart trigger of the same name in lower case (FILTER go
 skeletal model, not the chart). Anything else is a CommandError whose message names the
 accepted forms.
 """
+import os
 import re
 from dataclasses import dataclass, field
 
@@ -21,6 +22,9 @@ from .demo_library import check_name
 from .interfaces import InterfaceError
 
 MAX_LENGTH = 4096
+# Linux's limits (PATH_MAX, NAME_MAX), in bytes: past them every file call fails.
+PATH_MAX_BYTES = 4095
+NAME_MAX_BYTES = 255
 DEFAULT_PORT = 9559
 TOPIC = re.compile(r"^/?[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
 KIND = re.compile(r"^[a-z][a-z0-9_]*$")
@@ -71,9 +75,14 @@ def _printable(text):
     return "".join(c if c.isprintable() else "?" for c in text)
 
 
+def describe(text):
+    """The first 60 characters of a command as it may be shown in a log line."""
+    text = str(text)
+    return _printable(text[:60]) + ("..." if len(text) > 60 else "")
+
+
 def _fail(text, problem):
-    shown = _printable(text[:60]) + ("..." if len(text) > 60 else "")
-    raise CommandError(f"bad command '{shown}': {problem}")
+    raise CommandError(f"bad command '{describe(text)}': {problem}")
 
 
 def valid_name(name, what="name"):
@@ -89,6 +98,35 @@ def _port(text, raw):
         return parse_port(raw)
     except ValueError as exc:
         _fail(text, str(exc))
+
+
+def check_path(text, path):
+    """Refuse a START_REPLAY path the file system could not take, before anything opens it:
+    too long in bytes (whole or one part), or `~user` for a user this host does not know."""
+    try:
+        raw = path.encode("utf-8")
+    except UnicodeEncodeError:
+        _fail(text, "the path is not valid UTF-8 text")
+    if len(raw) > PATH_MAX_BYTES:
+        _fail(text, f"the path is {len(raw)} bytes long, over the {PATH_MAX_BYTES} a path may "
+                    "have: name a demo, or a .bag inside data_dir")
+    for part in path.split("/"):
+        size = len(part.encode("utf-8"))
+        if size > NAME_MAX_BYTES:
+            _fail(text, f"'{_printable(part)[:40]}...' in the path is {size} bytes long, over "
+                        f"the {NAME_MAX_BYTES} a file name may have: name a demo, or a .bag "
+                        "inside data_dir")
+    if path.startswith("~"):
+        user = path[1:].split("/", 1)[0]
+        try:
+            expanded = os.path.expanduser(path)
+        except (KeyError, OSError, RuntimeError):
+            expanded = path
+        if expanded.startswith("~"):
+            who = f"user '{_printable(user)[:40]}'" if user else "this user"
+            _fail(text, f"'~{_printable(user)[:40]}' cannot be expanded: {who} has no home "
+                        "folder here; give the full path, or a demo name")
+    return path
 
 
 def parse(text):
@@ -133,7 +171,7 @@ def parse(text):
         what = rest.strip()   # a path may hold commas; everything after the first one
         if not what:
             _fail(text, f"missing recording; use {FORMS['START_REPLAY']}")
-        return Command(word, {"what": what})
+        return Command(word, {"what": check_path(text, what)})
     if word == "FILTER":
         if len(parts) != 1 or not KIND.match(parts[0] or ""):
             _fail(text, f"use {FORMS['FILTER']} with a filter name such as one_euro")

@@ -151,7 +151,8 @@ class DemonstrationModel:
         except (InterfaceError, ValueError) as exc:
             self.error(LOGGER, str(exc))
             return
-        self.info(LOGGER, f"Deleted demo '{name}' ({len(removed)} files)")
+        self.info(LOGGER, f"Deleted demo '{name}': {len(removed)} files moved into the "
+                          "library's trash (data_dir/.trash/), where they can be taken back")
         self.display.demos(self.library.list())
 
     def rename_demo_files(self, old=None, new=None, probe=False, **_):

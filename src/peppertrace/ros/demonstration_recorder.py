@@ -76,6 +76,11 @@ class DemonstrationRecorder:
         except commands.CommandError as exc:
             self.display.show("ERROR", RECORDER, str(exc))
             return
+        except Exception as exc:  # noqa: BLE001 -- no command may end the node
+            shown = commands.describe(text)
+            self.display.show("ERROR", RECORDER, f"command '{shown}' was not understood and "
+                              f"not done ({type(exc).__name__}: {str(exc)[:200]})")
+            return
         if cmd.name == "FILTER":
             return   # the skeletal model takes FILTER itself and reports the result
         self.chart.post(cmd.trigger, **cmd.args)
@@ -84,11 +89,20 @@ class DemonstrationRecorder:
         for handler in self.inputs:
             handler.start()
         rate_s = 0.05
+        told = None
         try:
             while not rospy.is_shutdown():
-                self.chart.drain(timeout=rate_s)
-                # Guards read the world (frames arriving, replay state): publish when they change.
-                self.display.state_changed(self.snapshot())
+                try:
+                    # The chart refuses what fails in it; this only catches the loop's own parts.
+                    self.chart.drain(timeout=rate_s)
+                    # Guards read the world (frames arriving, replay state): publish changes.
+                    self.display.state_changed(self.snapshot())
+                    told = None
+                except Exception as exc:  # noqa: BLE001 -- the node outlives every failure
+                    if str(exc) != told:
+                        told = str(exc)
+                        rospy.logerr(f"[{RECORDER}] {type(exc).__name__}: {exc}")
+                    rospy.sleep(rate_s)
         finally:
             self.close()
 

@@ -4,7 +4,10 @@ transitions' machine is the rulebook and the model holds the behaviour (the patt
 transitions' own docs). This class is the one door to the machine: `fire()` from the owner
 thread, `post()` from any thread (ROS callbacks, child-process watchers), `drain()` in the
 owner's loop. A trigger the chart does not allow never raises: it is refused with a message
-naming the state and what to do first, and the state does not change.
+naming the state and what to do first, and the state does not change. Nor does a guard or an
+action that fails in a way nobody foresaw: any exception becomes a refusal naming the command
+and the reason, because commands arrive from anyone on the ROS network and the node that runs
+the chart must outlive every one of them.
 """
 import collections
 import logging
@@ -15,6 +18,20 @@ from transitions import MachineError
 from .loader import SEPARATOR, build_machine
 
 log = logging.getLogger(__name__)
+
+
+def _reason(exc):
+    text = str(exc) or "no details"
+    text = text if len(text) <= 300 else text[:297] + "..."
+    return f"{type(exc).__name__}: {text}"
+
+
+def describe_command(command, kwargs):
+    """`DELETE_DEMO,<name>` as the user sent it, shortened, for a refusal message."""
+    args = ",".join(str(v) for v in kwargs.values() if v is not None)
+    shown = command + ("," + args if args else "")
+    shown = "".join(c if c.isprintable() else "?" for c in shown)
+    return shown if len(shown) <= 100 else shown[:97] + "..."
 
 
 class Statechart:
@@ -50,11 +67,13 @@ class Statechart:
         return any(a == full or a.startswith(full + SEPARATOR) for a in self.active())
 
     def snapshot(self):
-        return {
-            "states": [self.short(a) for a in self.active()],
-            "allowed": {self.chart.triggers[t]["command"]: self.why_not(t)
-                        for t in self.chart.user_triggers()},
-        }
+        allowed = {}
+        for t in self.chart.user_triggers():
+            try:
+                allowed[self.chart.triggers[t]["command"]] = self.why_not(t)
+            except Exception as exc:  # noqa: BLE001 -- a failing guard must not stop the loop
+                allowed[self.chart.triggers[t]["command"]] = f"cannot tell now ({_reason(exc)})"
+        return {"states": [self.short(a) for a in self.active()], "allowed": allowed}
 
     # --- triggers ------------------------------------------------------------------------
     def _candidates(self, trigger):
@@ -114,7 +133,20 @@ class Statechart:
         return f"cannot {label} while {where}: possible only in {', '.join(sources)}"
 
     def fire(self, trigger, **kwargs):
-        """Take `trigger` now (owner thread). Returns True if the machine moved or acted."""
+        """Take `trigger` now (owner thread). Returns True if the machine moved or acted.
+
+        Never raises an Exception: whatever goes wrong is refused (see the module docstring).
+        """
+        try:
+            return self._fire(trigger, **kwargs)
+        except Exception as exc:  # noqa: BLE001 -- the one place every failure is caught
+            log.debug("trigger %s failed", trigger, exc_info=True)
+            spec = self.chart.triggers.get(trigger) or {}
+            self._refuse(f"{describe_command(spec.get('command') or trigger, kwargs)} failed "
+                         f"and was not done: {_reason(exc)}")
+            return False
+
+    def _fire(self, trigger, **kwargs):
         spec = self.chart.triggers.get(trigger)
         if spec is None:
             self._refuse(f"unknown trigger '{trigger}'")
