@@ -1,10 +1,13 @@
 """The GUI's Qt-free logic: buffers, command strings, state and log parsing, config."""
 import json
+import math
 import os
 import threading
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from peppertrace.core import commands, demo_library
 from peppertrace.core.demonstration import DemonstrationModel
@@ -268,8 +271,11 @@ def test_light_tooltips_say_what_the_colour_means():
 def test_skeletal_status_names_the_filter():
     assert model.skeletal_filter(json.dumps({"filter": "one_euro", "enabled": True})) == \
         "one_euro"
-    for text in ("{}", "[]", "nope", '{"filter": 3}'):
-        assert model.skeletal_filter(text) is None
+    assert model.skeletal_filter("{}") is None
+    assert model.skeletal_filter('{"filter": "mean", "frame_rate": NaN, "fps": 1e400}') == "mean"
+    for text in ("[]", "nope", '{"filter": 3}', '{"filter": ["x"]}', "[" * 100000):
+        with pytest.raises(ValueError, match="/skeletal_model/status"):
+            model.skeletal_filter(text)
 
 
 def test_log_levels():
@@ -362,3 +368,43 @@ def test_committed_config_matches_schema():
     cfg = gui_config.load_gui_config(path)
     defaults = gui_config.check({})
     assert cfg == defaults  # the file documents the defaults, it does not drift from them
+
+
+# --------------------------------------------------------------- messages from anyone
+_json = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=10),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(
+        st.sampled_from(["states", "allowed", "filter", "camera", "name", "recordings",
+                         "index", "duration", "whats", "paths", "date", "active", "demo",
+                         "ref", "x"]), inner, max_size=6),
+    max_leaves=30)
+
+
+@settings(max_examples=300, deadline=None)
+@given(_json)
+def test_parsers_raise_only_value_error_on_any_json(value):
+    text = json.dumps(value)      # NaN and Infinity included, as json.dumps writes them
+    for parse in (model.parse_state, model.parse_demos, model.skeletal_filter):
+        try:
+            out = parse(text)
+        except ValueError:
+            continue
+        if parse is model.parse_demos:
+            for r in out:
+                assert isinstance(r.index, int) and isinstance(r.active, bool)
+                assert r.duration_s is None or math.isfinite(r.duration_s)
+                model.format_duration(r.duration_s)
+        elif parse is model.parse_state:
+            assert all(isinstance(s, str) for s in out.states)
+            out.lights()
+
+
+@pytest.mark.parametrize("text", ["[" * 100_000, '{"a":' * 3000 + "1" + "}" * 3000, "1e400",
+                                  '{"states": [1e400]}', "NaN", "1" * 5000,
+                                  '[{"name": "w", "recordings": [{"index": 1e400}]}]',
+                                  '[{"name": "w", "recordings": [{"index": 1, '
+                                  '"duration": 1e308}]}]', "[" * 25 + "]" * 25])
+def test_crafted_messages_are_value_errors(text):
+    for parse in (model.parse_state, model.parse_demos):
+        with pytest.raises(ValueError):
+            parse(text)

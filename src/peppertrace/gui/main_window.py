@@ -15,6 +15,7 @@ from peppertrace.inputs.keyboard import KeyBindings
 from peppertrace.gui import model
 from peppertrace.gui.demo_library import DemoLibrary
 from peppertrace.gui.plots import JointPlots
+from peppertrace.gui.slots import guarded
 from peppertrace.gui.stick_figure import StickFigure, figure_positions
 from peppertrace.gui.widgets import FeedView, LogView, StatusLight
 
@@ -320,6 +321,7 @@ class MainWindow(QMainWindow):
             self.send(command)
 
     # ------------------------------------------------------------------ state
+    @guarded
     def on_state_text(self, text):
         if self.ignore_state:
             return
@@ -350,14 +352,24 @@ class MainWindow(QMainWindow):
         if self.state.received:
             self.statusBar().showMessage("State: " + (", ".join(self.state.states) or "-"))
 
+    @guarded
     def on_demos_text(self, text):
         try:
             self.library.set_recordings(model.parse_demos(text))
         except ValueError as exc:
             self.log_local("ERROR", f"[GUI] {exc}")
 
+    @guarded
     def on_skeletal_status(self, text):
-        name = model.skeletal_filter(text)
+        try:
+            name = model.skeletal_filter(text)
+        except ValueError as exc:
+            # Latched and sent every second: say it when it changes, not each time.
+            if str(exc) != getattr(self, "_status_problem", None):
+                self._status_problem = str(exc)
+                self.log_local("ERROR", f"[GUI] {exc}")
+            return
+        self._status_problem = None
         if name is not None:
             self.show_filter(name)
 
@@ -421,6 +433,7 @@ class MainWindow(QMainWindow):
     def clear_log(self):
         self.log_view.clear()
 
+    @guarded
     def append_log(self, line):
         self.log_view.append_line(line)
 
@@ -429,6 +442,7 @@ class MainWindow(QMainWindow):
         self.log_view.append_line(f"[{level}] {text}")
 
     # ------------------------------------------------------------------ drawing
+    @guarded
     def redraw(self):
         now = time.monotonic()
         since = now - self.config["plot_window_s"]

@@ -5,7 +5,7 @@ they are sent, so the GUI can only send what the recorder accepts (docs/ARCHITEC
 """
 import fnmatch
 import ipaddress
-import json
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -15,6 +15,7 @@ from peppertrace.core.commands import Command, CommandError, format_command
 from peppertrace.core.demo_library import topic_to_what
 from peppertrace.core.filters import filter_names as _registry
 from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
+from peppertrace.gui import messages
 
 RECORD_KINDS = tuple(KINDS)
 
@@ -201,22 +202,17 @@ class StateView:
 
 def parse_state(text):
     """StateView from the JSON text; ValueError naming what is wrong."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"/peppertrace/state is not JSON ({exc}): the recorder should publish "
-                         '{"states": [...], "allowed": {...}}') from None
+    topic = "/peppertrace/state"
+    data = messages.load_json(text, topic)
     if not isinstance(data, dict):
-        raise ValueError("/peppertrace/state must be a JSON object with 'states' and 'allowed'")
-    states = data.get("states", [])
+        raise ValueError(f"{topic} must be a JSON object with 'states' and 'allowed'")
+    states = messages.text_list(data, "states", topic)
     allowed = data.get("allowed", {})
-    if not isinstance(states, list) or not isinstance(allowed, dict):
-        raise ValueError("/peppertrace/state: 'states' must be a list and 'allowed' an object")
-    filt = data.get("filter")
-    camera = data.get("camera")
-    return StateView([str(s) for s in states], dict(allowed),
-                     filt if isinstance(filt, str) else None, True,
-                     camera if isinstance(camera, str) else None)
+    if not isinstance(allowed, dict) or not all(
+            isinstance(v, str) or v is None for v in allowed.values()):
+        raise ValueError(f"{topic}: 'allowed' must map each command to null or a reason text")
+    return StateView(states, dict(allowed), messages.text_field(data, "filter", topic), True,
+                     messages.text_field(data, "camera", topic))
 
 
 def permissive_state(names):
@@ -225,13 +221,13 @@ def permissive_state(names):
 
 
 def skeletal_filter(text):
-    """The current filter's name from /skeletal_model/status JSON, or None if it names none."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError:
-        return None
-    name = data.get("filter") if isinstance(data, dict) else None
-    return name if isinstance(name, str) else None
+    """The current filter's name from /skeletal_model/status JSON (None if it names none);
+    ValueError naming what is wrong."""
+    topic = "/skeletal_model/status"
+    data = messages.load_json(text, topic, non_finite_as_null=True)
+    if not isinstance(data, dict):
+        raise ValueError(f"{topic} must be a JSON object of counters and 'filter'")
+    return messages.text_field(data, "filter", topic)
 
 
 # ------------------------------------------------------------------------------- logs
@@ -267,37 +263,31 @@ def parse_demos(text):
 
     ValueError naming what is wrong; the format is core.demo_library's DemoInfo.to_dict().
     """
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"/peppertrace/demos is not JSON ({exc})") from None
+    topic = "/peppertrace/demos"
+    data = messages.load_json(text, topic)
     if not isinstance(data, list):
-        raise ValueError("/peppertrace/demos must be a JSON list of demos")
+        raise ValueError(f"{topic} must be a JSON list of demos")
     out = []
     for demo in data:
         if not isinstance(demo, dict) or not isinstance(demo.get("name"), str):
-            raise ValueError(f"/peppertrace/demos entry {str(demo)[:80]} has no 'name'")
+            raise ValueError(f"{topic} entry {str(demo)[:80]} has no 'name'")
         recordings = demo.get("recordings")
         if not isinstance(recordings, list):
-            raise ValueError(f"/peppertrace/demos: demo '{demo['name']}' has no 'recordings' "
+            raise ValueError(f"{topic}: demo '{demo['name'][:60]}' has no 'recordings' "
                              "list (is the recorder older than the GUI?)")
+        where = f"{topic}: a recording of '{demo['name'][:60]}'"
         for rec in recordings:
             if not isinstance(rec, dict):
-                raise ValueError(f"/peppertrace/demos: a recording of '{demo['name']}' is "
-                                 "not an object")
-            try:
-                index = int(rec.get("index"))
-            except (TypeError, ValueError):
-                raise ValueError(f"/peppertrace/demos: a recording of '{demo['name']}' has no "
-                                 "number 'index'") from None
-            duration = rec.get("duration")
-            if not isinstance(duration, (int, float)) or isinstance(duration, bool):
-                duration = None
-            name = str(rec.get("demo") or demo["name"])
+                raise ValueError(f"{where} is not an object")
+            index = messages.int_field(rec, "index", where)
+            name = messages.text_field(rec, "demo", where) or demo["name"]
             out.append(RecordingEntry(
-                name, index, str(rec.get("ref") or f"{name}/demo_{index}"),
-                str(rec.get("date") or ""), duration, tuple(map(str, rec.get("whats") or ())),
-                tuple(map(str, rec.get("paths") or ())), bool(rec.get("active"))))
+                name, index, messages.text_field(rec, "ref", where) or f"{name}/demo_{index}",
+                messages.text_field(rec, "date", where) or "",
+                messages.number_field(rec, "duration", where),
+                tuple(messages.text_list(rec, "whats", where)),
+                tuple(messages.text_list(rec, "paths", where)),
+                messages.bool_field(rec, "active", where)))
     return out
 
 
@@ -314,7 +304,7 @@ def summarise_whats(whats):
 
 
 def format_duration(seconds):
-    if seconds is None or seconds != seconds:  # unknown or NaN
+    if seconds is None or not math.isfinite(seconds):  # unknown, NaN or infinite
         return "?"
     if seconds < 60:
         return f"{seconds:.1f} s"
