@@ -1,4 +1,6 @@
-"""Bad input to /gui/commands: the recorder answers every string and never writes outside data_dir."""
+"""Bad input to /gui/commands: the recorder answers every string, stays up and never writes
+outside data_dir; a few thousand random commands and the crafted ones of issue 11."""
+import json
 import os
 
 import pytest
@@ -86,3 +88,90 @@ def test_huge_and_traversal_commands(recorder):
     assert proc.poll() is None
     assert files_outside(root, data) == before
     assert any("longer than 4096" in line for line in logs)
+
+
+CJK_100 = "\u6f22" * 100      # 100 characters, 300 bytes: over the file system's 255
+CRAFTED = [
+    ("START_REPLAY,~nosuchuser", "cannot be expanded"),
+    ("START_REPLAY,~nosuchuser/demo_1_x.bag", "cannot be expanded"),
+    ("START_REPLAY,/" + "a" * 300, "300 bytes long"),
+    ("START_REPLAY,/" + "a" * 300 + ".bag", "bytes long"),
+    ("START_REPLAY," + ("/" + "\u6f22" * 80) * 20, "4095"),      # 4820 bytes
+    ("START_REPLAY," + CJK_100, "300 bytes long"),
+    ("START_RECORD," + CJK_100, "not allowed"),
+    ("DELETE_DEMO," + CJK_100, "not allowed"),
+    ("RENAME_DEMO," + CJK_100 + ",x", "not allowed"),
+    ("RENAME_DEMO,x," + CJK_100, "not allowed"),
+    ("DELETE_DEMO,\uff57\uff41\uff56\uff45", "not allowed"),     # fullwidth 'wave'
+    ("DELETE_DEMO,w\u0430ve", "not allowed"),                       # Cyrillic 'а'
+    ("DELETE_DEMO,.trash", "not allowed"),
+    ("RENAME_DEMO,a,.trash", "not allowed"),
+    ("START_RECORD," + "a" * 101, "not allowed"),
+    ("START_RECORD," + "a" * 4000, "not allowed"),
+    ("RECORD[" + ",".join(f"/t{i}" for i in range(600)) + "]", "RECORD names 600"),
+    ("RECORD[" + ",".join(f"/fuzz/t{i}" for i in range(33)) + "]", "at most 32"),
+    ("RECORD[estimated_angles," + ",".join(f"/fuzz/t{i}" for i in range(30)) + "]",
+     "33 topics"),
+    ("CONNECT,1.2.3.4,+9559", "not a whole number"),
+    ("CONNECT,1.2.3.4,9_559", "not a whole number"),
+    ("CONNECT,1.2.3.4,\u0669\u0665\u0665\u0669", "not a whole number"),
+    ("START_REPLAY,/etc/passwd", None),
+    ("START_REPLAY,/dev/zero", None),
+    ("START_REPLAY,/proc/self/environ", None),
+    ("START_REPLAY,../../../etc/x.bag", None),
+    ("START_REPLAY,~", None),
+    ("START_REPLAY,~/", None),
+    ("START_REPLAY,/" * 2000, None),
+    ("DELETE_DEMO,nosuchdemo/demo_99999", None),
+    ("RENAME_DEMO,nosuch,other", None),
+    ("START_REPLAY,nosuch/demo_0", None),
+    ("DELETE_DEMO,abc\n", None),
+]
+
+
+def test_crafted_commands_are_refused_with_the_reason(recorder):
+    proc, pub, logs, root, data, before = recorder
+    for _round in range(3):
+        for text, words in CRAFTED:
+            n = len(logs)
+            send_and_wait(pub, logs, text)
+            if words is not None:
+                wait_until(lambda: any(words in x for x in logs[n:]), 10,
+                           f"{words!r} in the answer to {text[:60]!r}: {logs[n:][-3:]}")
+    assert proc.poll() is None
+    assert files_outside(root, data) == before
+
+
+def test_delete_goes_to_the_trash_and_the_recorded_demo_is_protected(recorder, rospy_node):
+    from std_msgs.msg import String
+
+    proc, pub, logs, root, data, before = recorder
+    listings = []
+    sub = rospy_node.Subscriber("/peppertrace/demos", String, lambda m: listings.append(m.data))
+    try:
+        send_and_wait(pub, logs, "RECORD[/fuzz/recorded]")
+        for text in ("START_RECORD,trash_me", "STOP_RECORD", "START_RECORD,busy"):
+            send_and_wait(pub, logs, text)
+            wait_until(lambda: any(w in logs[-1] for w in ("Recording into", "written", "stopped")),
+                       30, f"an answer to {text}")
+        n = len(logs)
+        for text in ("DELETE_DEMO,busy", "RENAME_DEMO,busy,other", "RENAME_DEMO,trash_me,busy"):
+            send_and_wait(pub, logs, text)
+        refused = [x for x in logs[n:] if "wait until the recording has stopped" in x]
+        assert len(refused) == 3, logs[n:]
+        send_and_wait(pub, logs, "STOP_RECORD")
+        wait_until(lambda: (data / "busy").is_dir(), 10, "the busy demo")
+        n = len(listings)
+        send_and_wait(pub, logs, "DELETE_DEMO,trash_me")
+        wait_until(lambda: any("trash" in x and "trash_me" in x for x in logs[-3:]), 10,
+                   "the delete's answer")
+        assert not (data / "trash_me").exists()
+        kept = list((data / ".trash").glob("*_trash_me/demo_1_fuzz_recorded.bag"))
+        assert len(kept) == 1, list((data / ".trash").rglob("*"))
+        send_and_wait(pub, logs, "LIST_DEMOS")
+        wait_until(lambda: len(listings) > n, 10, "a demo listing")
+        names = [d["name"] for d in json.loads(listings[-1])]
+        assert "busy" in names and "trash_me" not in names and ".trash" not in names
+    finally:
+        sub.unregister()
+    assert proc.poll() is None
