@@ -66,7 +66,7 @@ def send_and_wait(pub, logs, text):
     wait_until(lambda: len(logs) > n, 10, f"an answer to {text[:80]!r} (sent before: {SENT[-4:-1]}, last lines: {[x[:200] for x in logs[-3:]]})", step=0.005)
 
 
-@settings(max_examples=20, deadline=None, suppress_health_check=list(HealthCheck),
+@settings(max_examples=30, deadline=None, suppress_health_check=list(HealthCheck),
           phases=[Phase.generate], print_blob=False)
 @given(st.lists(strings, min_size=100, max_size=100))
 def test_random_commands_are_answered(recorder, batch):
@@ -146,32 +146,43 @@ def test_delete_goes_to_the_trash_and_the_recorded_demo_is_protected(recorder, r
     from std_msgs.msg import String
 
     proc, pub, logs, root, data, before = recorder
-    listings = []
+    listings, states = [], []
     sub = rospy_node.Subscriber("/peppertrace/demos", String, lambda m: listings.append(m.data))
+    state_sub = rospy_node.Subscriber("/peppertrace/state", String,
+                                      lambda m: states.append(json.loads(m.data)["states"]))
     try:
+        # Whatever the random commands left running: stop it.
+        send_and_wait(pub, logs, "STOP_ALL")
+        wait_until(lambda: states and {"Logger_NotRecording", "Player_Stopped"} <= set(states[-1]),
+                   30, f"the recorder to stop what it did (state {states[-1:]})")
         send_and_wait(pub, logs, "RECORD[/fuzz/recorded]")
-        for text in ("START_RECORD,trash_me", "STOP_RECORD", "START_RECORD,busy"):
+        for text, answer in (("START_RECORD,trash_me", "Recording into"),
+                             ("STOP_RECORD", "Recording stopped"),
+                             ("START_RECORD,busy", "Recording into")):
+            n = len(logs)
             send_and_wait(pub, logs, text)
-            wait_until(lambda: any(w in logs[-1] for w in ("Recording into", "written", "stopped")),
-                       30, f"an answer to {text}")
+            wait_until(lambda: any(answer in x for x in logs[n:]), 30,
+                       f"{answer!r} after {text}: {logs[n:]}")
         n = len(logs)
         for text in ("DELETE_DEMO,busy", "RENAME_DEMO,busy,other", "RENAME_DEMO,trash_me,busy"):
             send_and_wait(pub, logs, text)
         refused = [x for x in logs[n:] if "wait until the recording has stopped" in x]
         assert len(refused) == 3, logs[n:]
+        n = len(logs)
         send_and_wait(pub, logs, "STOP_RECORD")
-        wait_until(lambda: (data / "busy").is_dir(), 10, "the busy demo")
-        n = len(listings)
+        wait_until(lambda: any("Recording stopped" in x for x in logs[n:]), 30, "the stop")
+        n, n_listings = len(logs), len(listings)
         send_and_wait(pub, logs, "DELETE_DEMO,trash_me")
-        wait_until(lambda: any("trash" in x and "trash_me" in x for x in logs[-3:]), 10,
-                   "the delete's answer")
+        wait_until(lambda: any("trash" in x and "trash_me" in x for x in logs[n:]), 10,
+                   f"the delete's answer: {logs[n:]}")
         assert not (data / "trash_me").exists()
         kept = list((data / ".trash").glob("*_trash_me/demo_1_fuzz_recorded.bag"))
         assert len(kept) == 1, list((data / ".trash").rglob("*"))
         send_and_wait(pub, logs, "LIST_DEMOS")
-        wait_until(lambda: len(listings) > n, 10, "a demo listing")
+        wait_until(lambda: len(listings) > n_listings, 10, "a demo listing")
         names = [d["name"] for d in json.loads(listings[-1])]
         assert "busy" in names and "trash_me" not in names and ".trash" not in names
     finally:
         sub.unregister()
+        state_sub.unregister()
     assert proc.poll() is None
