@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from peppertrace.core import commands, demo_library as lib, recorder_config, skeletal_config
+from peppertrace.core import commands, recorder_config, recordings as lib, skeletal_config
 from peppertrace.core.commands import CommandError, parse
 from peppertrace.core.config import ConfigError, load_config, read_yaml_file
 from peppertrace.core.demonstration import DemonstrationModel

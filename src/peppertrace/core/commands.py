@@ -17,8 +17,9 @@ import os
 import re
 from dataclasses import dataclass, field
 
+from peppertrace.core.recordings import check_name
+
 from .addresses import parse_port
-from .demo_library import check_name
 from .interfaces import InterfaceError
 
 MAX_LENGTH = 4096

@@ -11,7 +11,7 @@ from peppertrace.core.config import (ConfigError, check_config, describe as desc
 from peppertrace.core.addresses import parse_port
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.record_topics import KINDS
-from peppertrace.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
+from peppertrace.io.inputs.keyboard import DEFAULT_KEY_BINDINGS, KeyBindings
 
 __all__ = ["ConfigError", "SCHEMA", "check", "load_gui_config", "describe"]
 
