@@ -249,3 +249,13 @@ def test_read_errors_name_the_file(tmp_path):
     with pytest.raises(ConfigError, match="deep.yaml"):
         read_yaml_file(deep)
     assert time.time() > 0
+
+
+def test_library_refusals_name_the_command():
+    chart, display = rig(MemoryLibrary({"wave": ["x"]}))
+    chart.fire("delete_demo", name="nosuch")
+    assert display.messages[-1][2].startswith("DELETE_DEMO,nosuch refused: no demo")
+    chart.fire("rename_demo", old="nosuch", new="b")
+    assert display.messages[-1][2].startswith("RENAME_DEMO,nosuch,b refused: no demo")
+    chart.fire("record", selection=["not_a_kind"])
+    assert display.messages[-1][2].startswith("RECORD refused: ")

@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+from peppertrace.core.config import parse_yaml
 from peppertrace.io.realsense import NoCameraError
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
@@ -70,7 +71,7 @@ def run_intrinsics(args):
         return 0
     path = Path(args.config)
     text = update_config_text(path.read_text(), intr, size)
-    skeletal_config.from_dict(__import__("yaml").safe_load(text), source=str(path))
+    skeletal_config.from_dict(parse_yaml(text, str(path)), source=str(path))
     path.write_text(text)
     print(f"wrote camera_intrinsics, image_width, image_height into {path}")
     return 0

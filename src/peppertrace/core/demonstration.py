@@ -10,7 +10,7 @@ import logging
 from pathlib import Path
 
 from .interfaces import InterfaceError
-from .statechart.engine import Statechart
+from .statechart.engine import Statechart, describe_command
 from .statechart.loader import load_chart
 
 log = logging.getLogger(__name__)
@@ -104,7 +104,7 @@ class DemonstrationModel:
         try:
             topics = self.logger.set_topics(list(selection))
         except InterfaceError as exc:
-            self.error(LOGGER, str(exc))
+            self.error(LOGGER, f"RECORD refused: {exc}")
             return
         self.info(LOGGER, f"Set data to record: {', '.join(topics)}")
         if self.in_state("Logger_Recording"):
@@ -149,7 +149,7 @@ class DemonstrationModel:
         try:
             removed = self.library.delete(name)
         except (InterfaceError, ValueError) as exc:
-            self.error(LOGGER, str(exc))
+            self.error(LOGGER, f"{describe_command('DELETE_DEMO', {'name': name})} refused: {exc}")
             return
         self.info(LOGGER, f"Deleted demo '{name}': {len(removed)} files moved into the "
                           "library's trash (data_dir/.trash/), where they can be taken back")
@@ -161,7 +161,8 @@ class DemonstrationModel:
         try:
             self.library.rename(old, new)
         except (InterfaceError, ValueError) as exc:
-            self.error(LOGGER, str(exc))
+            self.error(LOGGER, f"{describe_command('RENAME_DEMO', {'old': old, 'new': new})} "
+                               f"refused: {exc}")
             return
         self.info(LOGGER, f"Renamed demo '{old}' to '{new}'")
         self.display.demos(self.library.list())
