@@ -109,3 +109,15 @@ def test_cli_reports_one_line_and_no_traceback(tmp_path):
     assert "Traceback" not in out.stderr
     assert out.stderr.strip().count("\n") == 0
     assert "dest 'Nowhere' is not a state here" in out.stderr
+
+
+def test_duplicate_keys_and_non_utf8_are_refused(tmp_path):
+    doubled = GOOD.replace("    label: list the recorded demonstrations\n",
+                           "    label: list the recorded demonstrations\n    label: twice\n", 1)
+    assert doubled != GOOD
+    msg = error_for(tmp_path, doubled)
+    assert "duplicate key 'label'" in msg and "line" in msg
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes(GOOD.encode() + b"# caf\xe9\n")
+    with pytest.raises(StatechartError, match="not UTF-8"):
+        load_chart(path, DemonstrationModel)

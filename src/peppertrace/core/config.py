@@ -123,7 +123,7 @@ def _example(t, default):
     return {str: "text", int: "1", float: "1.0", bool: "true", list: "[]", dict: "{}"}.get(first, "...")
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+class UniqueKeyLoader(yaml.SafeLoader):
     """yaml.SafeLoader that refuses a key given twice in one mapping (YAML's own rule, which
     PyYAML does not enforce: the later value would silently win)."""
 
@@ -147,7 +147,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
 def parse_yaml(text, source="<config>"):
     """yaml.safe_load with duplicate keys refused; ConfigError naming the source and line."""
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 -- a SafeLoader subclass
+        return yaml.load(text, Loader=UniqueKeyLoader)  # noqa: S506 -- a SafeLoader subclass
     except ConfigError as exc:
         raise ConfigError(f"{source}: {exc}") from None
     except yaml.YAMLError as exc:

@@ -17,6 +17,8 @@ from pathlib import Path
 import yaml
 from transitions.extensions import HierarchicalMachine
 
+from ..config import ConfigError, UniqueKeyLoader
+
 SEPARATOR = "_"
 STATE_KEYS = {"name", "children", "parallel", "initial", "on_enter", "on_exit", "transitions",
               "description"}
@@ -189,8 +191,14 @@ def load_chart(path, model_cls):
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise StatechartError(f"{path}: cannot read the statechart: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise StatechartError(f"{path}: cannot read the statechart: not UTF-8 text (byte "
+                              f"{exc.start}): save it as UTF-8") from None
     try:
-        doc = yaml.safe_load(text)
+        # safe_load's rules, plus: a key given twice (a transition silently lost) is an error.
+        doc = yaml.load(text, Loader=UniqueKeyLoader)  # noqa: S506 -- a SafeLoader subclass
+    except ConfigError as exc:
+        raise StatechartError(f"{path}: {exc}") from None
     except yaml.YAMLError as exc:
         raise _yaml_error(path, exc) from None
     check = _Checker(path, model_cls)
