@@ -62,7 +62,7 @@ def test_an_action_that_raises_is_a_refusal_naming_the_command(exc):
         chart.drain()
         said = [m for m in display.messages[before:] if shown in m[2]]
         assert said, display.messages[before:]
-        assert type(exc).__name__ in said[0][2] and "was not done" in said[0][2]
+        assert type(exc).__name__ in said[0][2] and f"{shown} failed" in said[0][2]
     # ...and the chart goes on: the next command is taken.
     assert chart.fire("list_demos")
     assert chart.fire("start_replay", what="plain")

@@ -142,8 +142,10 @@ class Statechart:
         except Exception as exc:  # noqa: BLE001 -- the one place every failure is caught
             log.debug("trigger %s failed", trigger, exc_info=True)
             spec = self.chart.triggers.get(trigger) or {}
+            # An action may have failed half-way: say so rather than claim nothing happened.
             self._refuse(f"{describe_command(spec.get('command') or trigger, kwargs)} failed "
-                         f"and was not done: {_reason(exc)}")
+                         f"({_reason(exc)}): it may be partly done; the state shown is the "
+                         "recorder's real one")
             return False
 
     def _fire(self, trigger, **kwargs):
