@@ -1,11 +1,13 @@
 """Issue 11's input rules: no command ends the chart, names and paths are checked before use,
 RECORD is capped, a delete goes to the trash, and config cannot switch a limit off."""
 import os
-import time
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from peppertrace.core import commands, recorder_config, recordings as lib, skeletal_config
+from peppertrace.core.addresses import parse_port
 from peppertrace.core.commands import CommandError, parse
 from peppertrace.core.config import ConfigError, load_config, read_yaml_file
 from peppertrace.core.demonstration import DemonstrationModel
@@ -248,7 +250,6 @@ def test_read_errors_name_the_file(tmp_path):
     deep = _write(tmp_path, "a: " + "[" * 3000 + "]" * 3000 + "\n", "deep.yaml")
     with pytest.raises(ConfigError, match="deep.yaml"):
         read_yaml_file(deep)
-    assert time.time() > 0
 
 
 def test_library_refusals_name_the_command():
@@ -259,3 +260,32 @@ def test_library_refusals_name_the_command():
     assert display.messages[-1][2].startswith("RENAME_DEMO,nosuch,b refused: no demo")
     chart.fire("record", selection=["not_a_kind"])
     assert display.messages[-1][2].startswith("RECORD refused: ")
+
+
+# ------------------------------------------------------------------ properties
+_SAFE = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.one_of(st.text(max_size=120),
+                 st.text(alphabet=sorted(_SAFE) + ["\u00e9", "\uff41", "\n", "/"],
+                         max_size=110)))
+def test_an_accepted_name_is_short_ascii_and_never_a_path(name):
+    try:
+        lib.check_name(name)
+    except InterfaceError:
+        return
+    assert set(name) <= _SAFE and 1 <= len(name.encode()) <= 100
+    assert name[0] not in ".-" and ".." not in name
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.one_of(st.text(max_size=8), st.text(alphabet="0123456789+_ \u0669\uff19-",
+                                               max_size=7)))
+def test_a_port_is_ascii_digits_only(text):
+    try:
+        port = parse_port(text)
+    except ValueError:
+        return
+    assert text.strip().isascii() and text.strip().isdigit() and 1 <= port <= 65535
+    assert str(port) == text.strip().lstrip("0")
