@@ -15,6 +15,7 @@ from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.memory import (MemoryDisplay, MemoryLibrary, MemoryLogger, MemoryPlayer,
                                      MemoryRobot, MemorySkeletalModel, Recording)
 from peppertrace.core.record_topics import MAX_RECORD_TOPICS, resolve_selection
+from peppertrace.paths import demonstration_chart
 
 CJK_100 = "\u6f22" * 100          # 100 characters, 300 bytes: over the file system's 255
 
@@ -46,7 +47,8 @@ def rig(library=None, player=None):
     chart = DemonstrationModel.start(
         MemoryRobot(), MemoryLogger(),
         player or MemoryPlayer({"plain": Recording("/d/unit/demo_1_x.bag", False)}),
-        MemorySkeletalModel(), display, library=library or MemoryLibrary())
+        MemorySkeletalModel(), display, library=library or MemoryLibrary(),
+        path=demonstration_chart())
     return chart, display
 
 
