@@ -3,7 +3,7 @@ purge_trash_days empties old trash at start (setup) and after each delete, sayin
 import os
 import time
 
-from peppertrace.ros.recordings import RosDemoLibrary
+from peppertrace.ros.recordings import RosRecordingsLibrary
 
 
 def _bag(path):
@@ -17,7 +17,7 @@ def test_purge_at_setup_and_after_delete(tmp_path):
     old = tmp_path / ".trash" / f"{int(time.time()) - 40 * 86400}_old" / "demo_1_a.bag"
     _bag(old)
     recent = _bag(tmp_path / ".trash" / f"{int(time.time()) - 86400}_recent" / "demo_1_a.bag")
-    library = RosDemoLibrary(tmp_path, purge_trash_days=30,
+    library = RosRecordingsLibrary(tmp_path, purge_trash_days=30,
                              display=lambda *a: said.append(a))
     library.setup(lambda *a, **k: None)
     assert not old.parent.exists() and recent.exists()
@@ -31,5 +31,5 @@ def test_purge_at_setup_and_after_delete(tmp_path):
 
 def test_no_purge_without_the_setting(tmp_path):
     old = _bag(tmp_path / ".trash" / "1_old" / "demo_1_a.bag")
-    RosDemoLibrary(tmp_path).setup(lambda *a, **k: None)
+    RosRecordingsLibrary(tmp_path).setup(lambda *a, **k: None)
     assert old.exists()

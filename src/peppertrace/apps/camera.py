@@ -13,8 +13,9 @@ from pathlib import Path
 
 from peppertrace.core.config import parse_yaml
 from peppertrace.io.realsense import NoCameraError
+from peppertrace.paths import config_dir
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
+DEFAULT_CONFIG = config_dir() / "skeletal_model.yaml"
 
 
 def add_parser(subparsers):

@@ -2,8 +2,8 @@
 
 Pure filesystem logic (no rosbag): naming, the next free recording number, listing, deleting
 (into `<data_dir>/.trash/`) and renaming. Every path built from user input is checked to stay
-inside data_dir, because names arrive from the /gui/commands topic, which anyone on the ROS
-network can publish to; for the same reason a delete is only a move into the trash, which
+inside data_dir, because names arrive on the commands topic, which anyone on the ROS network
+can publish to; for the same reason a delete is only a move into the trash, which
 `purge_trash` empties after a configured number of days.
 Reading a bag's index (duration, topics) is the ROS side's job; it comes in as `info_of`.
 """

@@ -9,7 +9,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
-from peppertrace.core import commands
+from peppertrace.core import commands, topics
 from peppertrace.core.addresses import SIM_ADDRESS, parse_port
 from peppertrace.core.commands import Command, CommandError, format_command
 from peppertrace.core.recordings import topic_to_what
@@ -202,7 +202,7 @@ class StateView:
 
 def parse_state(text):
     """StateView from the JSON text; ValueError naming what is wrong."""
-    topic = "/peppertrace/state"
+    topic = topics.STATE
     data = messages.load_json(text, topic)
     if not isinstance(data, dict):
         raise ValueError(f"{topic} must be a JSON object with 'states' and 'allowed'")
@@ -223,7 +223,7 @@ def permissive_state(names):
 def skeletal_filter(text):
     """The current filter's name from /skeletal_model/status JSON (None if it names none);
     ValueError naming what is wrong."""
-    topic = "/skeletal_model/status"
+    topic = topics.SKELETAL_STATUS
     data = messages.load_json(text, topic, non_finite_as_null=True)
     if not isinstance(data, dict):
         raise ValueError(f"{topic} must be a JSON object of counters and 'filter'")
@@ -263,7 +263,7 @@ def parse_demos(text):
 
     ValueError naming what is wrong; the format is core.recordings's DemoInfo.to_dict().
     """
-    topic = "/peppertrace/demos"
+    topic = topics.RECORDINGS
     data = messages.load_json(text, topic)
     if not isinstance(data, list):
         raise ValueError(f"{topic} must be a JSON list of demos")

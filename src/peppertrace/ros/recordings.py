@@ -2,13 +2,13 @@
 from pathlib import Path
 
 from peppertrace.core import recordings as lib
-from peppertrace.core.interfaces import DemoLibrary
+from peppertrace.core.interfaces import RecordingsLibrary
 from peppertrace.ros.bag_info import bag_summary
 
 COMPONENT = "Data Logger"
 
 
-class RosDemoLibrary(DemoLibrary):
+class RosRecordingsLibrary(RecordingsLibrary):
     """`purge_trash_days`: deleted demos older than this leave `.trash/` (None: kept)."""
 
     def __init__(self, data_dir, purge_trash_days=None, display=None):
