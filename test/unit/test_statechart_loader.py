@@ -120,3 +120,15 @@ def test_registry_loads_the_model_the_caller_registers(tmp_path):
     assert chart.model == "DemonstrationModel" and chart.path == demonstration_chart()
     with pytest.raises(StatechartError, match="unknown model 'DemonstrationModel'; known: \\[\\]"):
         load_any(demonstration_chart(), {}, DEFAULT_MODEL)
+
+
+def test_duplicate_keys_and_non_utf8_are_refused(tmp_path):
+    doubled = GOOD.replace("    label: list the recorded demonstrations\n",
+                           "    label: list the recorded demonstrations\n    label: twice\n", 1)
+    assert doubled != GOOD
+    msg = error_for(tmp_path, doubled)
+    assert "duplicate key 'label'" in msg and "line" in msg
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes(GOOD.encode() + b"# caf\xe9\n")
+    with pytest.raises(StatechartError, match="not UTF-8"):
+        load_chart(path, DemonstrationModel)
