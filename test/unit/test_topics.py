@@ -42,3 +42,8 @@ def test_config_schemas_take_their_defaults_from_the_contract():
                 for key, spec in schema.items() if key.endswith(("_topic", "_service"))}
     assert defaults and set(defaults.values()) <= set(NAMES), defaults
     assert robot_config.PEPPER_SIM_SCHEMA["joint_states_topic"][1] == topics.JOINT_STATES
+
+
+def test_the_log_history_follows_the_logs_topic():
+    assert topics.log_history_topic(topics.SYSTEM_LOGS) == topics.SYSTEM_LOG_HISTORY
+    assert topics.log_history_topic("/site/logs/") == "/site/logs/history"

@@ -29,7 +29,7 @@ def log_history_topic(logs_topic):
     return logs_topic.rstrip("/") + "/history"
 
 
-SYSTEM_LOG_HISTORY = log_history_topic(SYSTEM_LOGS)
+SYSTEM_LOG_HISTORY = "/gui/system_logs/history"   # = log_history_topic(SYSTEM_LOGS)
 
 # (name, type, who publishes) for the documentation.
 CONTRACT = (
