@@ -4,6 +4,8 @@
     peppertrace statecharts check
     peppertrace offline INPUT --out DIR [--filter NAME]
     peppertrace camera intrinsics | record OUT.bag
+    peppertrace export SOURCE --format choregraphe|qianim|json|csv --out FILE [...]
+    peppertrace report SOURCE --out DIR
 """
 import argparse
 import sys
@@ -59,10 +61,11 @@ def build_parser():
     sc.add_argument("--out", default=str(DIAGRAMS), help="diagram folder (default %(default)s)")
     sc.add_argument("--charts", default=str(STATECHARTS), help="statechart folder (default %(default)s)")
     sc.set_defaults(func=cmd_statecharts)
-    from peppertrace import camera_cli, offline
+    from peppertrace import camera_cli, gesture_cli, offline
 
     offline.add_parser(sub)
     camera_cli.add_parser(sub)
+    gesture_cli.add_parsers(sub)
     return parser
 
 

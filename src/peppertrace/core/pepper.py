@@ -46,6 +46,28 @@ OTHER_JOINTS_AT_REST = MappingProxyType({
     "KneePitch": 0.0, "LHand": 0.6, "RHand": 0.6,
 })
 
+# Head and hands (qibullet's pepper_description; the head pitch is Aldebaran's documented,
+# stricter range, FACTS.md section 6): exported and checked when a recording commands them.
+OTHER_JOINT_LIMITS = MappingProxyType({
+    "HeadYaw": (-2.08567, 2.08567), "HeadPitch": (-0.7068, 0.4451),
+    "LHand": (0.02, 0.98), "RHand": (0.02, 0.98),
+})
+OTHER_MAX_VELOCITY = MappingProxyType({
+    "HeadYaw": 7.34, "HeadPitch": 9.23, "LHand": 12.56, "RHand": 12.56,
+})
+# Hands open from 0 to 1 rather than turning: their unit in a .qianim is "dimensionless".
+DIMENSIONLESS_JOINTS = frozenset({"LHand", "RHand"})
+
+
+def joint_limits(name):
+    """(lower, upper) of any joint PepperTrace can command; KeyError for other names."""
+    return JOINT_LIMITS[name] if name in JOINT_LIMITS else OTHER_JOINT_LIMITS[name]
+
+
+def max_velocity(name):
+    return MAX_VELOCITY[name] if name in MAX_VELOCITY else OTHER_MAX_VELOCITY[name]
+
+
 ARM_COMMAND_TOPICS = MappingProxyType({
     "left": "/pepper_dcm/LeftArm_controller/command",
     "right": "/pepper_dcm/RightArm_controller/command",
