@@ -179,6 +179,8 @@ def lead_in_time(names, speed_fraction):
 def build_gesture(motion, tolerance=math.radians(DEFAULT_TOLERANCE_DEG), max_keys=None,
                   speed_fraction=1.0, lead_in=None):
     """Keys for every joint of `motion`; `max_keys` per joint instead of the tolerance."""
+    from .gesture_rule import corner_samples, curve_violations, dense_points, rule_retime
+
     if not 0 < speed_fraction <= 1:
         raise GestureError(f"speed fraction {speed_fraction!r}: expected a number in (0, 1]")
     if max_keys is not None and max_keys < 1:
@@ -191,9 +193,43 @@ def build_gesture(motion, tolerance=math.radians(DEFAULT_TOLERANCE_DEG), max_key
         raise GestureError(f"lead-in {lead:g} s: expected more than 0 (keys start after 0)")
     src = {n: (t + lead, q) for n, (t, q) in motion.tracks.items()}
     planned = max(t[-1] for t, _ in src.values())
+    src, _ = rule_retime(src, speed_fraction)
+    src, forced = corner_samples(src)
+    for attempt in range(6):
+        src, keys = _fit(src, names, tolerance, max_keys, speed_fraction, forced, lead)
+        g = _gesture(src, keys, names, lead, speed_fraction, tolerance)
+        bad = curve_violations(g)
+        if not bad:
+            break
+        if any(v.kind == "speed" for v in bad):
+            src = {n: (lead + (t - lead) * 1.02, q) for n, (t, q) in src.items()}
+            continue
+        times = [p[1] for p in dense_points(g)]
+        start = min(float(t[0]) for t in g.times)
+        for v in bad:
+            _force_near(src, forced, _pair_of(v.joint), start + times[max(v.point - 1, 0)],
+                        0.1 * 2 ** attempt)
+    else:
+        raise GestureError("the gesture still breaks the command rule after refining: "
+                           + "; ".join(str(v) for v in bad[:3]))
+    final = max(t[-1] for t, _ in src.values())
+    g.stretch = (final - lead) / (planned - lead) if planned > lead else 1.0
+    if g.stretch > 1.0 + 1e-6:
+        g.warnings.append(f"the motion is faster than {speed_fraction:g} x Pepper's maximum "
+                          f"joint speed in places: re-timed those parts, {planned - lead:.2f} s"
+                          f" -> {final - lead:.2f} s (play it slower with --speed below 1)")
+    worst = max(g.errors.values())
+    if worst > tolerance + 1e-9:
+        g.warnings.append(f"{max_keys} keys per joint follow the recording within "
+                          f"{math.degrees(worst):.1f} deg, more than the "
+                          f"{math.degrees(tolerance):g} deg tolerance: use --keyframes auto or "
+                          "more keys")
+    return g
+
+
+def _fit(src, names, tolerance, max_keys, speed_fraction, forced, lead):
+    """Keys per joint, the time line stretched until no curve segment is too fast."""
     vmax = {n: max_velocity(n) * speed_fraction for n in names}
-    forced = {n: set() for n in names}
-    warnings = []
     keys = {}
     for _ in range(8):
         keys = {n: keyframes.reduce(*src[n], tolerance, max_keys, forced[n]) for n in names}
@@ -203,69 +239,51 @@ def build_gesture(motion, tolerance=math.radians(DEFAULT_TOLERANCE_DEG), max_key
             r = keyframes.speed_ratios(*src[n], keys[n], vmax[n])
             k = keys[n]
             stretches += [(t[k[i]], t[k[i + 1]], ri * _MARGIN) for i, ri in enumerate(r) if ri > 1]
-        if stretches:
-            src = _warp(src, stretches)
-            continue
-        if not _refine_collisions(src, keys, forced):
-            break
-    else:
-        # Still too fast after refining: one uniform stretch keeps the shape and the errors.
-        worst = max((float(np.max(keyframes.speed_ratios(*src[n], keys[n], vmax[n]), initial=0))
-                     for n in names), default=1.0)
-        if worst > 1:
-            src = {n: (lead + (t - lead) * worst * _MARGIN, q) for n, (t, q) in src.items()}
-    final = max(t[-1] for t, _ in src.values())
-    stretch = (final - lead) / (planned - lead) if planned > lead else 1.0
-    if stretch > 1.0 + 1e-6:
-        warnings.append(f"the motion is faster than {speed_fraction:g} x Pepper's maximum joint "
-                        f"speed in places: re-timed those parts, {planned - lead:.2f} s -> "
-                        f"{final - lead:.2f} s (play it slower with --speed below 1)")
-    g = Gesture(names, [], [], [], lead, speed_fraction, tolerance, src, warnings, stretch)
+        if not stretches:
+            return src, keys
+        src = _warp(src, stretches)
+    # Still too fast after refining: one uniform stretch keeps the shape and the errors.
+    worst = max(float(np.max(keyframes.speed_ratios(*src[n], keys[n], vmax[n]), initial=0))
+                for n in names)
+    if worst > 1:
+        src = {n: (lead + (t - lead) * worst * _MARGIN, q) for n, (t, q) in src.items()}
+    return src, keys
+
+
+def _gesture(src, keys, names, lead, speed_fraction, tolerance):
+    g = Gesture(names, [], [], [], lead, speed_fraction, tolerance, src)
     for n in names:
         kt, kq, m = keyframes.curve(*src[n], keys[n])
         g.times.append(kt)
         g.angles.append(kq)
         g.slopes.append(m)
         g.errors[n] = keyframes.max_error(*src[n], keys[n])
-    worst = max(g.errors.values())
-    if worst > tolerance + 1e-9:
-        warnings.append(f"{max_keys} keys per joint follow the recording within "
-                        f"{math.degrees(worst):.1f} deg, more than the {math.degrees(tolerance):g}"
-                        " deg tolerance: use --keyframes auto or more keys")
     return g
+
+
+def _pair_of(joint):
+    for yaw, roll, _ in _COLLISION_PAIRS:
+        if joint in (yaw, roll):
+            return (yaw, roll)
+    return (joint,)
+
+
+def _force_near(src, forced, joints, when, window):
+    """Every sample within `window` s of `when` becomes a key of `joints`: between keys
+    that are consecutive samples, with corners inserted (core.gesture_rule.corner_samples),
+    the monotone curves cannot cut the collision zone."""
+    for n in joints:
+        if n in src:
+            t = src[n][0]
+            near = np.nonzero(np.abs(t - when) <= window)[0].tolist()
+            i = int(np.argmin(np.abs(t - when)))
+            forced[n] |= {max(i - 1, 0), i, min(i + 1, len(t) - 1), *near}
 
 
 def _warp(src, stretches):
     grid = np.unique(np.concatenate([t for t, _ in src.values()]))
     new = keyframes.time_warp(grid, stretches)
     return {n: (np.interp(t, grid, new), q) for n, (t, q) in src.items()}
-
-
-def _refine_collisions(src, keys, forced, step=0.01):
-    """Force keys where the curves of an elbow's yaw and roll cross into the collision zone
-    between their keys; True when keys were added (build again)."""
-    added = False
-    for yaw, roll, sign in _COLLISION_PAIRS:
-        if yaw not in src or roll not in src:
-            continue
-        lo = max(src[yaw][0][0], src[roll][0][0])
-        hi = min(src[yaw][0][-1], src[roll][0][-1])
-        if hi <= lo:
-            continue
-        t = np.arange(lo, hi + step, step)
-        y = bezier.evaluate(*keyframes.curve(*src[yaw], keys[yaw]), t)
-        r = bezier.evaluate(*keyframes.curve(*src[roll], keys[roll]), t)
-        over = (sign * y >= COLLISION_ELBOW_YAW) * (sign * r - COLLISION_ELBOW_ROLL)
-        if np.max(over, initial=0.0) <= 1e-9:
-            continue
-        worst = t[int(np.argmax(over))]
-        for n in (yaw, roll):
-            i = int(np.argmin(np.abs(src[n][0] - worst)))
-            new = {i, max(i - 1, 0), min(i + 1, len(src[n][0]) - 1)} - set(keys[n].tolist())
-            if new:
-                forced[n] |= new
-                added = True
-    return added
 
 
 def check(gesture, tol=1e-9):

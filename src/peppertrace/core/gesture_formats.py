@@ -143,9 +143,14 @@ def _unit(name):
     return "dimensionless" if name in DIMENSIONLESS_JOINTS else "radian"
 
 
+# Moving keys onto whole frames may move the curve by this share of the tolerance at most.
+QIANIM_SHIFT_SHARE = 0.1
+
+
 def qianim_frames(gesture):
     """(fps, frames per joint): the lowest of QIANIM_FPS at which each joint's keys fall on
-    distinct integer frames and the curve on those frames stays under the speed limit."""
+    distinct integer frames after 0, the curve on those frames stays under the speed limit
+    and within QIANIM_SHIFT_SHARE of the tolerance of the gesture's own curve."""
     for fps in QIANIM_FPS:
         frames = [np.round(np.asarray(t) * fps).astype(int) for t in gesture.times]
         if all(_fits(gesture, i, f / fps) for i, f in enumerate(frames)):
@@ -158,9 +163,14 @@ def _fits(gesture, i, t):
         return False
     if t[0] <= 0:
         return False
+    q, m = gesture.angles[i], gesture.slopes[i]
     vmax = max_velocity(gesture.names[i]) * gesture.speed_fraction
-    peak = bezier.segment_peak_speeds(t, gesture.angles[i], gesture.slopes[i])
-    return not np.any(peak > vmax)
+    if np.any(bezier.segment_peak_speeds(t, q, m) > vmax):
+        return False
+    probe = np.linspace(gesture.times[i][0], gesture.times[i][-1], 50 * len(t))
+    shift = np.max(np.abs(bezier.evaluate(t, q, m, probe)
+                          - bezier.evaluate(gesture.times[i], q, m, probe)))
+    return shift <= QIANIM_SHIFT_SHARE * gesture.tolerance
 
 
 def qianim(gesture, title="gesture"):

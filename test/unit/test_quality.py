@@ -1,0 +1,86 @@
+"""The quality report's figures against values worked out by hand on synthetic motions."""
+import math
+
+import numpy as np
+import pytest
+
+from peppertrace.core.gesture import motion_from_samples
+from peppertrace.core.quality import ldlj, quality, sparc
+from peppertrace.core.trajectory import minimum_jerk
+
+LEFT = ["LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+
+
+def min_jerk(amplitude, duration, rate=200.0):
+    t = np.linspace(0.0, duration, int(round(duration * rate)) + 1)
+    return t, minimum_jerk(0.0, amplitude, duration, t)
+
+
+def test_ldlj_of_a_minimum_jerk_move_is_minus_ln_204_8():
+    # v = 30 A/T s^2 (1-s)^2, peak 1.875 A/T; jerk = 30 A/T^3 (2 - 12 s + 12 s^2), whose
+    # square integrates to 720 A^2 / T^5: T^3 / v_peak^2 * 720 A^2 / T^5 = 720 / 3.515625.
+    for amplitude, duration in ((1.0, 1.0), (0.3, 2.5)):
+        assert ldlj(*min_jerk(amplitude, duration)) == pytest.approx(-math.log(204.8), rel=0.01)
+
+
+def test_jerkier_motion_scores_lower_and_still_joints_score_none():
+    t, q = min_jerk(1.0, 2.0)
+    shaky = q + 0.02 * np.sin(2 * np.pi * 6 * t)
+    assert ldlj(t, shaky) < ldlj(t, q) - 1
+    assert sparc(t, shaky) < sparc(t, q)
+    assert ldlj(t, np.zeros_like(t)) is None and sparc(t, np.zeros_like(t)) is None
+    # SPARC does not depend on the size or the length of the move.
+    assert sparc(*min_jerk(0.2, 1.0)) == pytest.approx(sparc(*min_jerk(1.0, 3.0)), abs=0.05)
+
+
+def synthetic():
+    """Left arm at 10 Hz, 0.0-0.9 s and 2.0-2.9 s (nobody tracked in between).
+
+    LShoulderPitch: 0.5, one step of 0.367 rad in 0.1 s at 0.5 s (3.67 rad/s = half its
+    7.34 rad/s maximum), then at its upper limit 2.08567 from 2.5 s on. LShoulderRoll at its
+    lower limit 0.00873 in the very first command only.
+    """
+    times = np.round(np.concatenate([np.arange(0, 10), np.arange(20, 30)]) * 0.1, 6)
+    samples = []
+    for t in times:
+        pitch = 0.5 if t < 0.5 else 0.867
+        if t >= 2.5:
+            pitch = 2.08567
+        elif t >= 2.0:
+            pitch = 0.9 + 0.05 * (t - 2.0)
+        roll = 0.00873 if t == 0 else 0.3
+        samples.append((100.0 + t, LEFT, [pitch, roll, -1.2, -0.5, 0.0]))
+    return motion_from_samples(samples)
+
+
+def test_figures_of_a_synthetic_demonstration():
+    q = quality(synthetic(), speed_fraction=0.5)
+    assert q["duration_s"] == pytest.approx(2.9)
+    assert q["commands"] == 20
+    # One gap of 1.1 s where 0.1 s was due: 1.0 s of 2.9 s untracked.
+    assert q["tracked_share"] == pytest.approx(1 - 1.0 / 2.9)
+    assert q["tracked_share_per_arm"] == {"left": pytest.approx(1 - 1.0 / 2.9)}
+    # At a limit: the first command (roll) and the five from 2.5 s (pitch).
+    assert q["clamped_commands"] == 6
+    assert q["clamped_times_s"] == pytest.approx([0.0, 2.5, 2.6, 2.7, 2.8, 2.9])
+    # The step at 0.5 s is at the limit; the jump to the limit at 2.5 s (0.86 rad in 0.1 s)
+    # is over it.
+    assert q["speed_limited_times_s"] == pytest.approx([0.5, 2.5])
+    assert q["speed_limited_commands"] == 2
+    pitch = q["joints"]["LShoulderPitch"]
+    assert pitch["min"] == pytest.approx(0.5) and pitch["max"] == pytest.approx(2.08567)
+    # The biggest step: 0.92 at 2.4 s to the limit at 2.5 s.
+    assert pitch["max_speed_rad_s"] == pytest.approx((2.08567 - 0.92) / 0.1)
+    # Each command holds until the next: four gaps of 0.1 s at the limit out of 2.9 s.
+    assert pitch["time_at_limit_share"] == pytest.approx(0.4 / 2.9)
+    roll = q["joints"]["LShoulderRoll"]
+    assert roll["time_at_limit_share"] == pytest.approx(0.1 / 2.9)
+    assert q["joints"]["LWristYaw"]["max_speed_rad_s"] == 0.0
+    assert q["smoothness_ldlj"]["LWristYaw"] is None
+    assert q["smoothness_ldlj"]["LShoulderPitch"] < -5
+
+
+def test_frame_counts_win_over_gaps_when_the_recording_has_them():
+    q = quality(synthetic(), 0.5, frames={"frames": 40, "tracked_frames": 30})
+    assert q["tracked_share"] == pytest.approx(0.75)
+    assert "frames" in q["tracked_share_method"]
