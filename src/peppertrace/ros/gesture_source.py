@@ -86,6 +86,8 @@ def read_samples(paths):
                 info = bag.get_type_and_topic_info().topics
                 wanted = [t for t, v in info.items() if v.msg_type == TRAJECTORY]
                 topics += wanted
+                if not wanted:     # rosbag reads every topic for an empty list
+                    continue
                 for _, msg, stamp in bag.read_messages(topics=wanted):
                     samples += _points(msg, stamp.to_sec())
         except Exception as exc:  # noqa: BLE001 -- any rosbag failure means unreadable
