@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import rosbag
 
-from peppertrace import cli, offline
+from peppertrace.apps import cli, offline
 from peppertrace.core import bezier
 from peppertrace.core import gesture_formats as fmt
 from peppertrace.core.gesture import lead_in_time

@@ -8,7 +8,7 @@ message's bag time plus its time_from_start past the first point.
 import json
 from pathlib import Path
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.gesture import GestureError, motion_from_samples
 from peppertrace.core.interfaces import InterfaceError
 

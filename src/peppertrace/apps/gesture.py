@@ -120,7 +120,7 @@ def _export(args):
         raise gst.GestureError(f"--out {out}: the folder {out.parent} does not exist")
     url = None
     if args.play:
-        from peppertrace.naoqi_play import url_of
+        from peppertrace.io.naoqi_play import url_of
         url = url_of(args.play)
     motion, name, _, _ = load_motion(args.source, args.data_dir or default_data_dir())
     part = gst.trim_and_scale(motion, args.start, args.end, args.speed)
@@ -143,7 +143,7 @@ def _export(args):
           f"over {g.duration:.2f} s (lead-in {g.lead_in_s:.2f} s, within "
           f"{math.degrees(max(g.errors.values())):.2f} deg of {name})", file=sys.stderr)
     if url:
-        from peppertrace.naoqi_play import PlayError, play_bezier
+        from peppertrace.io.naoqi_play import PlayError, play_bezier
         names = list(g.names)
         times = [[float(t) for t in ts] for ts in g.times]
         keys = [fmt.bezier_keys(g, i) for i in range(len(names))]
@@ -172,7 +172,7 @@ def run_report(args):
 def write_report(source, out_dir, data_dir, speed_fraction=None):
     """quality.json and quality.png for `source` into `out_dir`; returns the figures."""
     from peppertrace.core.quality import quality
-    from peppertrace.quality_plot import plot_quality
+    from peppertrace.io.quality_plot import plot_quality
     from peppertrace.ros.gesture_source import load_motion
 
     motion, name, frames, topics = load_motion(source, data_dir)
