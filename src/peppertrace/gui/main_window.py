@@ -13,6 +13,7 @@ from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QFileDialog, QGridLayout, 
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.io.inputs.keyboard import KeyBindings
 from peppertrace.gui import model
+from peppertrace.gui.recording_details import RecordingDetails
 from peppertrace.gui.recordings import DemoLibrary
 from peppertrace.gui.plots import JointPlots
 from peppertrace.gui.stick_figure import StickFigure, figure_positions
@@ -65,6 +66,9 @@ class MainWindow(QMainWindow):
         self.library.command.connect(self.send)
         self.library.problem.connect(self.log_local)
         self.library.selection_changed.connect(self.apply_state)
+        self.library.selection_changed.connect(
+            lambda: self.details.set_entry(self.library.selected()))
+        self.details.problem.connect(self.log_local)
         self.apply_state()
         self.timer = QTimer(self)
         self.timer.setTimerType(Qt.PreciseTimer)
@@ -274,15 +278,18 @@ class MainWindow(QMainWindow):
             button.setObjectName(key)
             extra = None if command == "LIST_DEMOS" else self._need_selection
             self._gated.append((button, command, text, extra))
+        self.details = RecordingDetails()
+        self.details.setObjectName("recording_details")
         library_box = QGroupBox("Demo library")
         QVBoxLayout(library_box).addWidget(self.library)
+        details_box = QGroupBox("Selected recording: quality and export")
+        QVBoxLayout(details_box).addWidget(self.details)
         right = QSplitter(Qt.Vertical)
-        right.addWidget(self.plots)
-        right.addWidget(library_box)
-        right.setStretchFactor(0, 3)
-        right.setStretchFactor(1, 1)
+        for w, stretch in ((self.plots, 5), (library_box, 2), (details_box, 2)):
+            right.addWidget(w)
+            right.setStretchFactor(right.count() - 1, stretch)
         h = self.height()
-        right.setSizes([int(h * 0.72), int(h * 0.28)])
+        right.setSizes([int(h * 0.54), int(h * 0.23), int(h * 0.23)])
 
         main = QSplitter(Qt.Horizontal)
         main.addWidget(scroll)
@@ -464,4 +471,5 @@ class MainWindow(QMainWindow):
             return
         self._closed = True
         self.timer.stop()
+        self.details.close_processes()
         self.bridge.close()

@@ -63,13 +63,18 @@ def write_demo_bags(data_dir, start=1736154720.0):
     import rosbag
     import rospy
     from sensor_msgs.msg import JointState
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+    from peppertrace.core.pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
     from peppertrace.core.recordings import bag_paths
     from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
     from peppertrace.ros.recordings import RosDemoLibrary
 
     topics = [DEFAULT_TOPICS[r] for k in ("estimated_angles", "measured_angles")
               for r in KINDS[k]]
+    # The arm command topics hold what the skeletal model publishes: JointTrajectory.
+    arms = {DEFAULT_TOPICS["left_arm_command"]: (LEFT_ARM_JOINTS, slice(0, 5)),
+            DEFAULT_TOPICS["right_arm_command"]: (RIGHT_ARM_JOINTS, slice(5, 10))}
     root = Path(data_dir)
     t0 = start
     for demo, index, seconds in (("point_left", 1, 8.4), ("wave_hello", 1, 12.5),
@@ -80,8 +85,15 @@ def write_demo_bags(data_dir, start=1736154720.0):
             with rosbag.Bag(str(path), "w") as bag:
                 for k in range(int(seconds * 5) + 1):
                     t = rospy.Time.from_sec(t0 + k * 0.2)
-                    bag.write(topic, JointState(name=list(ARM_JOINTS),
-                                                position=gesture(k * 0.2).tolist()), t)
+                    q = gesture(k * 0.2)
+                    if topic in arms:
+                        names, part = arms[topic]
+                        point = JointTrajectoryPoint(positions=q[part].tolist(),
+                                                     time_from_start=rospy.Duration(0.2))
+                        msg = JointTrajectory(joint_names=list(names), points=[point])
+                    else:
+                        msg = JointState(name=list(ARM_JOINTS), position=q.tolist())
+                    bag.write(topic, msg, t)
         t0 += seconds + 300.0
     for path in bag_paths(root / "wave_hello", 3, topics):
         active = Path(str(path) + ".active")

@@ -12,6 +12,7 @@ import time
 
 WINDOW_SIZE = (1600, 980)
 HISTORY_S = 6.0
+REPORT_WAIT_S = 60.0
 
 
 def render(out, size=WINDOW_SIZE, photo=None):
@@ -39,8 +40,13 @@ def render(out, size=WINDOW_SIZE, photo=None):
             for line in logs:
                 bridge.log_received.emit(line)
             bridge.put_frame(sample.feed_image(photo or sample.PHOTO))
-            sample.fill_history(bridge, HISTORY_S)
             window.library.select("wave_hello/demo_2")
+            # The details panel measures the recording with `peppertrace report`: wait.
+            deadline = time.monotonic() + REPORT_WAIT_S
+            while window.details.figures is None and time.monotonic() < deadline:
+                app.processEvents()
+                time.sleep(0.02)
+            sample.fill_history(bridge, HISTORY_S)
             for _ in range(5):  # layout, then a few redraws of the timer's kind
                 app.processEvents()
                 window.redraw()
