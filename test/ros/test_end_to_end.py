@@ -222,8 +222,13 @@ def test_quick_demo_writes_a_complete_report(tmp_path):
     assert summary["tracked_frames"] > 0 and summary["commands_published"] > 0
     assert summary["commands_refused"] == 0 and summary["commands_clamped"] == 0
     assert summary["latency_ms_p50"] <= summary["latency_ms_p95"]
-    for png in ("angles.png", "contact_sheet.png"):
+    for png in ("angles.png", "contact_sheet.png", "quality.png"):
         assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
+    # The recording's quality figures, as `peppertrace report` gives them.
+    quality = json.loads((out / "quality.json").read_text())
+    assert summary["quality"]["duration_s"] == quality["duration_s"] > 0
+    assert 0 < quality["tracked_share"] <= 1
+    assert quality["commands"] == summary["recorded_commands"]
     bags = [out / b for b in summary["recording_bags"]]
     assert bags and all(b.is_file() and b.suffix == ".bag" for b in bags)
     assert (out / "logs").is_dir() and (out / "run.bag").is_file()

@@ -84,3 +84,20 @@ def test_frame_counts_win_over_gaps_when_the_recording_has_them():
     q = quality(synthetic(), 0.5, frames={"frames": 40, "tracked_frames": 30})
     assert q["tracked_share"] == pytest.approx(0.75)
     assert "frames" in q["tracked_share_method"]
+
+
+def test_each_arm_in_its_own_message_still_counts_one_command():
+    """A recorder stamps the two arms' messages on receipt, a few ms apart."""
+    right = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+    samples = []
+    for k in range(30):
+        t = k / 15
+        # Both arms at a limit in command 10 (LShoulderRoll, RShoulderRoll at 0.00873 / -0.00873).
+        roll = 0.00873 if k == 10 else 0.3
+        samples.append((t, LEFT, [0.5, roll, -1.2, -0.5, 0.0]))
+        samples.append((t + 0.004, right, [0.5, -roll, 1.2, 0.5, 0.0]))
+    q = quality(motion_from_samples(samples), 0.5)
+    assert q["commands"] == 30
+    assert q["clamped_commands"] == 1
+    assert q["tracked_share"] == pytest.approx(1.0)
+    assert q["tracked_share_per_arm"] == {"left": 1.0, "right": 1.0}

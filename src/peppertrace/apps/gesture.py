@@ -82,12 +82,6 @@ def default_data_dir():
         "data_logger"]["data_dir"]
 
 
-def recording_speed_fraction():
-    """The speed limit the skeletal model's safety stage commands under."""
-    from peppertrace.core import skeletal_config
-    return skeletal_config.load(config_dir() / "skeletal_model.yaml")["speed_fraction"]
-
-
 def _fail(command, message):
     print(f"peppertrace {command}: error: {message}", file=sys.stderr)
     return 2
@@ -157,9 +151,11 @@ def _export(args):
 
 def run_report(args):
     from peppertrace.core.gesture import GestureError
+    from peppertrace.ros import quality_report
 
     try:
-        figures = write_report(args.source, args.out, args.data_dir or default_data_dir())
+        figures = quality_report.write_for_source(args.source, args.out,
+                                                  args.data_dir or default_data_dir())
     except (GestureError, OSError) as exc:
         return _fail("report", exc)
     print(f"peppertrace report: wrote {Path(args.out) / 'quality.json'} and quality.png "
@@ -167,19 +163,3 @@ def run_report(args):
           f"{figures['clamped_commands']} clamped, {figures['speed_limited_commands']} "
           "speed-limited commands)", file=sys.stderr)
     return 0
-
-
-def write_report(source, out_dir, data_dir, speed_fraction=None):
-    """quality.json and quality.png for `source` into `out_dir`; returns the figures."""
-    from peppertrace.core.quality import quality
-    from peppertrace.io.quality_plot import plot_quality
-    from peppertrace.ros.gesture_source import load_motion
-
-    motion, name, frames, topics = load_motion(source, data_dir)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    fraction = recording_speed_fraction() if speed_fraction is None else speed_fraction
-    figures = {"source": name, "topics": topics, **quality(motion, fraction, frames)}
-    (out / "quality.json").write_text(json.dumps(figures, indent=1) + "\n")
-    plot_quality(out / "quality.png", motion, figures, name)
-    return figures

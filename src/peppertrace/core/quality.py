@@ -104,22 +104,50 @@ def speed_limited(name, t, q, speed_fraction):
     return mask
 
 
-def commands_at_limit(names, tracks):
+def command_times(tracks):
+    """The commands' times: one per command even when its arms came in separate messages.
+
+    A recorder stamps each arm's message on receipt, a little apart and not always in the
+    same order; the skeletal model sends every command to both arms, so when every joint has
+    as many samples, the k-th sample of each is the k-th command. Otherwise samples closer
+    than half a command period are one command.
+    """
+    series = [t for t, _ in tracks.values()]
+    if len({len(t) for t in series}) == 1:
+        return np.min(np.vstack(series), axis=0)
+    times = np.unique(np.concatenate(series))
+    periods = [float(np.median(np.diff(t))) for t in series if len(t) > 1]
+    if len(times) < 2 or not periods:
+        return times
+    keep = np.concatenate([[True], np.diff(times) > 0.5 * min(periods)])
+    return times[keep]
+
+
+def _commands_where(names, tracks, mask_of, times):
+    """Times (from `times`) of the commands in which `mask_of(name, t, q)` holds somewhere."""
+    same = len({len(tracks[n][0]) for n in names}) == 1 and len(times) == len(tracks[names[0]][0])
+    hit = set()
+    for n in names:
+        t, q = tracks[n]
+        mask = mask_of(n, t, q)
+        if same:
+            hit.update(np.nonzero(mask)[0].tolist())
+        else:
+            hit.update((np.searchsorted(times, t[mask] + 1e-9, side="right") - 1).tolist())
+    return [float(times[i]) for i in sorted(hit) if i >= 0]
+
+
+def commands_at_limit(names, tracks, times=None):
     """Times of commands with some joint at or beyond a limit."""
-    out = set()
-    for n in names:
-        t, q = tracks[n]
-        out.update(t[at_limit(n, q)].tolist())
-    return sorted(out)
+    times = command_times(tracks) if times is None else times
+    return _commands_where(names, tracks, lambda n, t, q: at_limit(n, q), times)
 
 
-def commands_speed_limited(names, tracks, speed_fraction):
+def commands_speed_limited(names, tracks, speed_fraction, times=None):
     """Times of commands whose move from the previous command is at the speed limit."""
-    out = set()
-    for n in names:
-        t, q = tracks[n]
-        out.update(t[speed_limited(n, t, q, speed_fraction)].tolist())
-    return sorted(out)
+    times = command_times(tracks) if times is None else times
+    return _commands_where(names, tracks,
+                           lambda n, t, q: speed_limited(n, t, q, speed_fraction), times)
 
 
 def quality(motion, speed_fraction, frames=None):
@@ -130,8 +158,9 @@ def quality(motion, speed_fraction, frames=None):
     """
     tracks, names = motion.tracks, motion.names
     duration = motion.duration
-    clamped = commands_at_limit(names, tracks)
-    limited = commands_speed_limited(names, tracks, speed_fraction)
+    times = command_times(tracks)
+    clamped = commands_at_limit(names, tracks, times)
+    limited = commands_speed_limited(names, tracks, speed_fraction, times)
     per_arm = {}
     for arm, joints in ARMS.items():
         present = [j for j in joints if j in tracks]
@@ -141,8 +170,7 @@ def quality(motion, speed_fraction, frames=None):
         overall = frames["tracked_frames"] / frames["frames"]
         method = "frames tracked / frames (the recording's summary)"
     else:
-        all_times = np.unique(np.concatenate([t for t, _ in tracks.values()]))
-        overall = tracked_share_from_gaps(all_times, duration)
+        overall = tracked_share_from_gaps(times, duration)
         method = (f"commands: gaps over {GAP_FACTOR:g} command periods are untracked time")
     joints = {}
     for n in names:
@@ -156,7 +184,7 @@ def quality(motion, speed_fraction, frames=None):
                      else float(np.mean(at))}
     return {
         "duration_s": float(duration),
-        "commands": int(len(np.unique(np.concatenate([t for t, _ in tracks.values()])))),
+        "commands": int(len(times)),
         "tracked_share": float(overall),
         "tracked_share_per_arm": {a: float(v) for a, v in per_arm.items()},
         "tracked_share_method": method,

@@ -109,8 +109,14 @@ def _points(msg, t):
             for p in msg.points if len(p.positions) == len(names)]
 
 
+def motion_of_paths(paths):
+    """(core.gesture.Motion, command topics) of the commands in these bags."""
+    samples, topics = read_samples(paths)
+    return motion_from_samples(samples), topics
+
+
 def load_motion(source, data_dir):
     """(core.gesture.Motion, source name, frame counts or None, command topics)."""
     paths, name, frames = resolve(source, data_dir)
-    samples, topics = read_samples(paths)
-    return motion_from_samples(samples), name, frames, topics
+    motion, topics = motion_of_paths(paths)
+    return motion, name, frames, topics

@@ -295,14 +295,33 @@ def contact_sheet(path, recording, moments=8, height=320):
     return len(picks)
 
 
+def quality_summary(out, recording_paths):
+    """quality.json and quality.png of the recording (as `peppertrace report` writes them);
+    the headline figures for summary.json."""
+    from peppertrace.core.gesture import GestureError
+    from peppertrace.ros.quality_report import write_for_paths
+
+    try:
+        q = write_for_paths(recording_paths, out, "the demo's recording")
+    except GestureError as exc:
+        return {"error": str(exc)}
+    ldlj = [v for v in q["smoothness_ldlj"].values() if v is not None]
+    return {"file": "quality.json", "duration_s": q["duration_s"],
+            "tracked_share": q["tracked_share"], "clamped_commands": q["clamped_commands"],
+            "speed_limited_commands": q["speed_limited_commands"],
+            "smoothness_ldlj_median": float(np.median(ldlj)) if ldlj else None}
+
+
 def write_report(out, run_bag, recording_paths, extra=None):
-    """Write angles.png, contact_sheet.png and summary.json into `out`; return the summary."""
+    """Write angles.png, contact_sheet.png, quality.json, quality.png and summary.json into
+    `out`; return the summary."""
     out = Path(out)
     run = read_run(run_bag)
     recording = read_recording(recording_paths)
     summary = summarise(run, recording, extra)
     plot_angles(out / "angles.png", recording, run)
     summary["contact_sheet_moments"] = contact_sheet(out / "contact_sheet.png", recording)
+    summary["quality"] = quality_summary(out, recording_paths)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_json) + "\n")
     return summary
 

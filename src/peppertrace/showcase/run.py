@@ -4,7 +4,8 @@ Starts a private roscore (its own port, ROS_HOME and logs inside the report fold
 the run's topics with `rosbag record`, runs launch/demo.launch (video driver on the sample
 video of a real person, skeletal model, demonstration recorder, simulated Pepper through
 CONNECT,sim, and the demo_script node's scripted sequence, or the GUI with --gui), then
-writes the report: the recording's bags, angles.png, contact_sheet.png and summary.json.
+writes the report: the recording's bags, angles.png, contact_sheet.png, quality.json,
+quality.png (`peppertrace report`'s figures of the recording) and summary.json.
 The last line of the output names summary.json.
 """
 import argparse
@@ -260,7 +261,7 @@ def main(argv=None):
     say(f"Done in {summary['run_s']:.0f} s on {Path(summary['video']).name} (a real person, "
         f"through MediaPipe and the real nodes): {what}.")
     say(f"Report in {out}: bags/ (the recording), run.bag, angles.png, contact_sheet.png, "
-        f"logs/")
+        f"quality.json, quality.png, logs/")
     print(out / "summary.json", flush=True)
     return 0
 
