@@ -204,3 +204,17 @@ def test_rule_checker_agrees_on_the_dense_curve():
     fast = [(q, t / 2) for q, t in points]
     assert any(v.kind == "speed" for v in violations(g.names, fast, 1.0,
                                                      previous=dict(zip(g.names, fast[0][0]))))
+
+
+def test_head_and_hands_are_exported_with_their_limits_and_units():
+    names = ["HeadYaw", "HeadPitch", "LHand", "LShoulderPitch"]
+    samples = [(t, names, [0.8 * np.sin(t), 0.9, 0.5 + 0.6 * np.sin(2 * t), 0.2])
+               for t in np.arange(0, 4, 1 / 15)]
+    m = motion_from_samples(samples)
+    # HeadPitch 0.9 is over Aldebaran's documented 0.4451; LHand is clamped into 0.02..0.98.
+    assert m.tracks["HeadPitch"][1].max() == pytest.approx(0.4451)
+    assert m.tracks["LHand"][1].max() == pytest.approx(0.98)
+    g = build_gesture(m)
+    assert_playable(g)
+    curves = fmt.read_qianim(fmt.qianim(g))
+    assert curves["LHand"]["unit"] == "dimensionless" and curves["HeadYaw"]["unit"] == "radian"
