@@ -149,11 +149,11 @@ class CommandRule:
         prev_t = 0.0
         new_t = 0.0
         for k, (wanted, t) in enumerate(zip(rows, times)):
-            target = self._clamp(wanted, previous)
+            target = self.clamp(wanted, previous)
             clamped.update(n for n in names if target[n] != wanted[n])
             gap = max(t - prev_t, 0.0)
             prev_t = max(prev_t, t)
-            segments = self._route(previous, target, names)
+            segments = self.route(previous, target, names)
             result.waypoints += len(segments) - 1
             for s, q in enumerate(segments):
                 share = gap / len(segments)
@@ -183,7 +183,7 @@ class CommandRule:
             return "a joint named twice: refused, nothing sent"
         return None
 
-    def _clamp(self, wanted, previous):
+    def clamp(self, wanted, previous):
         """`wanted` inside the joint limits and out of the collision zone.
 
         A pair's missing half is taken from `previous`; when that is unknown too, the named
@@ -209,7 +209,7 @@ class CommandRule:
                 need = max(need, abs(q[n] - previous[n]) / self.max_speed[n])
         return need * (1.0 + _MARGIN) + 1e-8 if need > 0 else 0.0
 
-    def _route(self, a, b, names):
+    def route(self, a, b, names):
         """[b], or [corner waypoint, b] when the straight move a -> b cuts the collision zone."""
         crossing = [p for p in self.pairs if _cuts_zone(a, b, p)]
         if not crossing:

@@ -17,6 +17,17 @@ def _kinds_or_topics(value):
     return None
 
 
+def _folders(value):
+    bad = [v for v in value if not isinstance(v, str) or not v.strip()]
+    return f"{bad} are not folder paths: give each folder as a non-empty string" if bad else None
+
+
+def _topics(value):
+    bad = [v for v in value if not isinstance(v, str) or ros_name(v)]
+    return (f"{bad} are not topic names: give absolute ROS names such as "
+            "/pepper_dcm/LeftArm_controller/command_raw") if bad else None
+
+
 def _roles(value):
     bad = [k for k in value if k not in DEFAULT_TOPICS]
     return f"unknown topic roles {bad}: use {', '.join(DEFAULT_TOPICS)}" if bad else None
@@ -36,6 +47,13 @@ REPLAY = {
                                "pose, as a fraction of each joint's maximum", positive),
     "speed_fraction": (float, 1.0, "speed limit on replayed arm commands (fraction of max)",
                        positive),
+    "extra_roots": (list, [], "folders besides data_dir that START_REPLAY may read (e.g. "
+                    "`peppertrace offline` output folders; '~' expands); any other path is "
+                    "refused", _folders),
+    "command_topics": (list, [], "robot command topics (trajectory_msgs/JointTrajectory) "
+                       "that a replay sends through the safety rule, besides data_logger's arm "
+                       "command topics; any other JointTrajectory topic in a bag is skipped",
+                       _topics),
 }
 
 INPUTS = {
@@ -75,6 +93,7 @@ def load(path):
     for key, schema in (("data_logger", DATA_LOGGER), ("replay", REPLAY), ("inputs", INPUTS)):
         cfg[key] = check_config(cfg[key], schema, source=f"{path}: {key}")
     cfg["data_logger"]["data_dir"] = os.path.expanduser(cfg["data_logger"]["data_dir"])
+    cfg["replay"]["extra_roots"] = [os.path.expanduser(r) for r in cfg["replay"]["extra_roots"]]
     return cfg
 
 

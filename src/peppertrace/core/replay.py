@@ -1,24 +1,16 @@
-"""Pure parts of replaying a recording to the arms: lead-in motion and command sanitising.
+"""Pure parts of replaying a recording: what a recording holds, and arm poses from it.
 
-The player (peppertrace.ros.player) streams one single-point command per arm per recorded
-message, as the skeletal model does live, so a replay can be stopped at any sample and the
-arm then holds the last commanded pose. Before the first recorded pose it streams a
-minimum-jerk lead-in from where the arms are, slow enough that no joint exceeds a fraction of
-its maximum speed: the robot never jumps.
-
-The minimum-jerk profile itself is `peppertrace.core.trajectory`'s.
+The player (peppertrace.ros.player) streams the recorded commands per arm, as the skeletal
+model does live, so a replay can be stopped at any sample and the arm then holds the last
+commanded pose. Before the first recorded pose it streams a minimum-jerk lead-in from where
+the arms are. Both go through the one command rule (peppertrace.core.replay_safety).
 """
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from peppertrace.core.pepper import (ARM_JOINTS, LEFT_ARM_JOINTS, MAX_VELOCITY, REST_VECTOR,
-                                     RIGHT_ARM_JOINTS, clamp_to_limits)
-from peppertrace.core.trajectory import min_jerk_duration as trajectory_duration
-from peppertrace.core.trajectory import minimum_jerk
+from peppertrace.core.replay_safety import ARMS
 
-ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
 
 @dataclass
 class Recording:
@@ -30,47 +22,11 @@ class Recording:
     name: str = ""
     arm_topics: dict = field(default_factory=dict)   # arm -> recorded command topic
     from_joint_states: bool = False                  # arms driven from recorded /joint_states
+    command_topics: list = field(default_factory=list)  # more robot command topics (checked)
 
     @property
     def path(self):
         return str(self.paths[0]) if len(self.paths) == 1 else self.name
-
-
-def min_jerk(q0, q1, T, t):
-    """Position at time t of the minimum-jerk motion from q0 (t=0) to q1 (t=T), at rest at both."""
-    return minimum_jerk(q0, q1, T, t)
-
-
-def min_jerk_duration(q0, q1, speed_fraction, joints=None, min_duration=0.5):
-    """Shortest duration, at least `min_duration`, keeping every joint of `joints` under
-    speed_fraction of its maximum speed (unit speeds when no joints are named)."""
-    vmax = [MAX_VELOCITY[j] for j in joints] if joints else np.ones(np.shape(q0))
-    return max(min_duration, trajectory_duration(q0, q1, speed_fraction, max_velocity=vmax))
-
-
-def lead_in(q_now, q_first, duration, rate_hz):
-    """Samples (times, positions) of the lead-in, one per 1/rate_hz, the last exactly q_first.
-
-    Times start at one period, so the first command is already a (tiny) step from q_now.
-    """
-    n = max(1, math.ceil(duration * rate_hz - 1e-9))
-    times = np.arange(1, n + 1) * (duration / n)
-    positions = minimum_jerk(q_now, q_first, duration, times)
-    return times, positions
-
-
-def lead_in_for_arms(q_now, q_first, speed_fraction, rate_hz, min_duration=0.5):
-    """Lead-in per arm, all arms sharing the slowest arm's duration so they arrive together.
-
-    `q_now` and `q_first` map arm -> 5-vector; returns (times, {arm: (n, 5) positions}).
-    """
-    duration = max(min_jerk_duration(q_now[a], q_first[a], speed_fraction, ARMS[a], min_duration)
-                   for a in q_first)
-    samples = {}
-    times = None
-    for arm in q_first:
-        times, samples[arm] = lead_in(q_now[arm], q_first[arm], duration, rate_hz)
-    return times, samples
 
 
 def arm_vectors(names, positions):
@@ -98,25 +54,75 @@ def joint_states_to_arm_trajectories(samples):
     return {arm: (np.array(ts), np.array(qs)) for arm, (ts, qs) in per_arm.items() if ts}
 
 
-def sanitise(joints, positions, previous=None, dt=None, speed_fraction=1.0):
-    """Clamp to joint limits and limit the speed from `previous`; None when not finite.
+TRAJECTORY = "trajectory_msgs/JointTrajectory"
 
-    No NaN and no out-of-limit angle may reach a robot topic, whatever a bag holds.
+
+def topic_plan(types, arm_topics, command_topics=(), never=(), joint_states="/joint_states",
+               drive_arms=True):
+    """What a replay does with each topic of a bag: {topic: (action, detail)}.
+
+    `types` is {topic: message type}; `arm_topics` {arm: topic} the arm command topics;
+    `command_topics` more robot command topics the rule checks; `never` topics whose
+    messages would act on the recorder itself (its commands, its own outputs). Actions:
+    "arm" (detail: the arm), "command" (checked by the rule, sent as recorded on the topic),
+    "publish" (as recorded), "source" (read, not republished: /joint_states, which the robot
+    owns) and "skip" (detail: why, for the log).
     """
-    q = np.asarray(positions, float)
-    if q.shape != (len(joints),) or not np.all(np.isfinite(q)):
-        return None
-    q = _clamp(joints, q)
-    if previous is not None and dt is not None and dt > 0:
-        step = np.array([MAX_VELOCITY[j] for j in joints]) * speed_fraction * dt
-        # The speed step starts from a safe pose, so clamping again keeps both rules.
-        q = _clamp(joints, np.clip(q, previous - step, previous + step))
-    return q
+    arm_of = {t: a for a, t in arm_topics.items()}
+    plan = {}
+    for topic, kind in sorted(types.items()):
+        if topic in never:
+            plan[topic] = ("skip", "a command or output of the recorder itself: replaying it "
+                           "would act on the recorder (a recorded DELETE_DEMO deletes a demo)")
+        elif topic == joint_states:
+            plan[topic] = ("source", "")
+        elif topic in arm_of or topic in command_topics:
+            if kind != TRAJECTORY:
+                plan[topic] = ("skip", f"a robot command topic holding {kind}, not {TRAJECTORY}")
+            elif not drive_arms:
+                plan[topic] = ("skip", "arm motion is not replayed now (no robot connected, "
+                               "or demonstrating)")
+            elif topic in arm_of:
+                plan[topic] = ("arm", arm_of[topic])
+            else:
+                plan[topic] = ("command", "")
+        elif kind == TRAJECTORY:
+            plan[topic] = ("skip", f"a {TRAJECTORY} topic not in replay.command_topics: a robot "
+                           "command is replayed only through the safety rule; add the topic "
+                           "there to replay it")
+        else:
+            plan[topic] = ("publish", "")
+    return plan
 
 
-def _clamp(joints, q):
-    """Pepper's limits with the elbow collision limit, for any subset of the ten joints."""
-    full = REST_VECTOR.copy()
-    index = [ARM_JOINTS.index(j) for j in joints]
-    full[index] = q
-    return clamp_to_limits(full)[index]
+def replay_source(data_dir, extra_roots, what):
+    """The resolved path START_REPLAY may read for `what`, or InterfaceError.
+
+    Relative paths are taken inside data_dir; absolute and `~` paths must lie (links
+    followed) inside data_dir or one of `extra_roots`: a replay republishes what it reads, so
+    it must not read whatever a ROS peer names.
+    """
+    from pathlib import Path
+
+    from peppertrace.core import demo_library as lib
+    from peppertrace.core.interfaces import InterfaceError
+    shown = what if len(what) <= 80 else what[:77] + "..."
+    try:
+        path = Path(what).expanduser()
+    except RuntimeError:
+        raise InterfaceError(f"cannot expand {shown!r}: no such user; name a demo or a path "
+                             "inside the data directory") from None
+    if not path.is_absolute():
+        return lib.inside(data_dir, path)
+    try:
+        resolved = path.resolve()
+        roots = [Path(r).expanduser().resolve() for r in [data_dir, *extra_roots]]
+    except (OSError, RuntimeError) as exc:
+        raise InterfaceError(f"cannot use the path {shown!r} ({exc}): name a demo or a shorter "
+                             "path inside the data directory") from None
+    for root in roots:
+        if resolved == root or resolved.is_relative_to(root):
+            return resolved
+    raise InterfaceError(f"{shown!r} is outside the data directory {roots[0]} and "
+                         "replay.extra_roots: START_REPLAY reads only there; name a demo, or add "
+                         "the folder to replay.extra_roots in config/demonstration_recorder.yaml")

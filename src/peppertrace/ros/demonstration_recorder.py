@@ -40,9 +40,15 @@ class DemonstrationRecorder:
         show = self.display.show
         self.logger = RosbagDataLogger(dl["data_dir"], dl["demo_name"], dl["topics_list"],
                                        dl["topics"], display=show)
+        # Replaying these would act on the recorder itself (its commands, its own outputs).
+        own = [cfg[k] for k in ("gui_commands_topic", "gui_system_logs_topic", "state_topic",
+                                "demos_topic", "skeletal_model_events_topic")]
         self.player = BagPlayer(dl["data_dir"], dl["topics"], display=show,
                                 speed_fraction=cfg["replay"]["lead_in_speed_fraction"],
-                                replay_speed_fraction=cfg["replay"]["speed_fraction"])
+                                replay_speed_fraction=cfg["replay"]["speed_fraction"],
+                                extra_roots=cfg["replay"]["extra_roots"],
+                                command_topics=cfg["replay"]["command_topics"],
+                                never_replay=own)
         self.robot = robot or make_robot_handler(self._robot_config(config_path))
         self.skeletal = RosSkeletalModelSwitch(cfg["skeletal_model_enable_service"],
                                                cfg["color_image_topic"],

@@ -4,8 +4,12 @@ Read with the rosbag API and published with rospy in a thread (not `rosbag play`
 arm commands must be checked, preceded by a lead-in from the arms' current pose, and
 stoppable between any two samples. A recording of /joint_states only is turned into one
 command stream per arm. /joint_states itself is never republished: the robot owns it.
+Every command to the robot goes through the one command rule (core.replay_safety); other
+JointTrajectory topics, the recorder's own commands and outputs are not republished
+(core.replay.topic_plan), and the log says which were skipped and why.
 """
 import heapq
+import math
 import threading
 import time
 from pathlib import Path
@@ -17,8 +21,11 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from peppertrace.core import demo_library as lib
 from peppertrace.core.interfaces import InterfaceError, Player
+from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.core.record_topics import topic_roles
-from peppertrace.core.replay import ARMS, Recording, arm_vectors, lead_in_for_arms, sanitise
+from peppertrace.core.replay import (ARMS, TRAJECTORY, Recording, arm_vectors, replay_source,
+                                     topic_plan)
+from peppertrace.core.replay_safety import ReplaySafety
 from peppertrace.ros.bag_info import bag_summary
 
 COMPONENT = "Player"
@@ -32,13 +39,20 @@ class BagPlayer(Player):
     """`data_dir`, `topics` (role -> name, as the data logger) and the replay's safety settings.
 
     `speed_fraction`: lead-in speed as a fraction of each joint's maximum;
-    `replay_speed_fraction`: speed limit on replayed arm commands; `rate_hz`: lead-in rate.
+    `replay_speed_fraction`: speed limit on replayed arm commands; `rate_hz`: lead-in rate;
+    `extra_roots`: folders besides data_dir that START_REPLAY may read; `command_topics`:
+    robot command topics besides the arm ones that are replayed through the rule;
+    `never_replay`: topics never republished (the recorder's own commands and outputs).
     """
 
     def __init__(self, data_dir, topics=None, display=None, speed_fraction=0.2,
                  replay_speed_fraction=1.0, rate_hz=50.0, min_lead_in_s=1.0,
-                 pose_max_age_s=1.0, connect_wait_s=1.0):
+                 pose_max_age_s=1.0, connect_wait_s=1.0, extra_roots=(), command_topics=(),
+                 never_replay=()):
         self.data_dir = Path(data_dir).expanduser()
+        self.extra_roots = [str(r) for r in extra_roots]
+        self.command_topics = set(command_topics)
+        self.never_replay = set(never_replay)
         self.roles = topic_roles(topics)
         self.arm_topics = {"left": self.roles["left_arm_command"],
                            "right": self.roles["right_arm_command"]}
@@ -86,15 +100,22 @@ class BagPlayer(Player):
     def resolve(self, what):
         """A bag path, a demo name (its newest recording), `<demo>/demo_<N>`, or a demo folder.
 
-        Relative paths are taken inside data_dir; absolute paths may be anywhere (read only).
+        Relative paths are taken inside data_dir; absolute and `~` paths must lie inside
+        data_dir or one of `extra_roots` (replay.extra_roots).
         """
         if not isinstance(what, str) or not what.strip():
             raise InterfaceError("nothing to replay: use START_REPLAY,<bag path, demo name or "
                                  "demo/demo_N>")
         what = what.strip()
+        try:
+            return self._resolve(what)
+        except OSError as exc:
+            raise InterfaceError(f"cannot read {what[:80]!r} ({exc.strerror or exc}): name a "
+                                 "demo, or send LIST_DEMOS to see the recordings") from None
+
+    def _resolve(self, what):
         if what.endswith(".bag") or what.endswith(".bag.active"):
-            path = Path(what).expanduser()
-            path = path if path.is_absolute() else lib.inside(self.data_dir, path)
+            path = replay_source(self.data_dir, self.extra_roots, what)
             if what.endswith(".active") or (not path.exists() and _active(path).exists()):
                 raise InterfaceError(f"{path} was not closed by its recorder: restart the "
                                      "recorder (it reindexes such bags) or run `rosbag reindex`")
@@ -103,7 +124,7 @@ class BagPlayer(Player):
                                      "LIST_DEMOS to see the recordings")
             return self._recording([path], str(path))
         if what.startswith("/") or what.startswith("~"):
-            directory = Path(what).expanduser()
+            directory = replay_source(self.data_dir, self.extra_roots, what)
             if not directory.is_dir():
                 raise InterfaceError(f"there is no bag or demo folder {directory}: check the "
                                      "path, or send LIST_DEMOS to see the recordings")
@@ -120,7 +141,7 @@ class BagPlayer(Player):
         return self._recording(rec.paths, rec.ref)
 
     def _recording(self, paths, name):
-        topics, starts, ends = set(), [], []
+        topics, types, starts, ends = set(), {}, [], []
         for p in paths:
             try:
                 info = bag_summary(p)
@@ -128,17 +149,21 @@ class BagPlayer(Player):
                 raise InterfaceError(f"cannot read {p} ({e}): it is not a complete bag; "
                                      "try `rosbag reindex` on it or choose another") from None
             topics.update(info["topics"])
+            types.update(info["types"])
             if info["start"] is not None:
                 starts.append(info["start"])
                 ends.append(info["end"])
         if not starts:
             raise InterfaceError(f"{name} holds no messages: choose another recording")
-        arm_topics = {a: t for a, t in self.arm_topics.items() if t in topics}
-        from_joint_states = not arm_topics and self.joint_states_topic in topics
+        arm_topics = {a: t for a, t in self.arm_topics.items() if types.get(t) == TRAJECTORY}
+        command_topics = sorted(t for t in self.command_topics if types.get(t) == TRAJECTORY
+                                and t not in arm_topics.values())
+        from_joint_states = (not arm_topics and not command_topics
+                             and self.joint_states_topic in topics)
         return Recording(paths=[str(p) for p in paths], topics=sorted(topics),
-                         commands_arms=bool(arm_topics) or from_joint_states,
+                         commands_arms=bool(arm_topics or command_topics) or from_joint_states,
                          duration=max(ends) - min(starts), name=name, arm_topics=arm_topics,
-                         from_joint_states=from_joint_states)
+                         from_joint_states=from_joint_states, command_topics=command_topics)
 
     def start(self, recording, arms=True):
         """Replay `recording`; `arms=False` leaves the arm commands out (no robot connected)."""
@@ -148,7 +173,8 @@ class BagPlayer(Player):
         q_now = {}
         if drive_arms:
             q_now = self.current_pose()
-            arms_needed = (set(recording.arm_topics) if recording.arm_topics else set(ARMS))
+            arms_needed = (set(recording.arm_topics)
+                           if recording.arm_topics and not recording.command_topics else set(ARMS))
             missing = arms_needed - set(q_now)
             if missing:
                 raise InterfaceError(
@@ -188,17 +214,28 @@ class BagPlayer(Player):
             self.post("replay_finished")
 
     def _play(self, recording, bags, drive_arms, q_now):
-        arm_of_topic = {t: a for a, t in recording.arm_topics.items()} if drive_arms else {}
-        skip = {self.joint_states_topic} | (set(self.arm_topics.values()) - set(arm_of_topic))
+        types = {}
+        for bag in bags:
+            for topic, info in bag.get_type_and_topic_info().topics.items():
+                types.setdefault(topic, info.msg_type)
+        plan = topic_plan(types, recording.arm_topics if drive_arms else {},
+                          self.command_topics | set(self.arm_topics.values()), self.never_replay,
+                          self.joint_states_topic, drive_arms)
+        skipped = [f"{t} ({why})" for t, (action, why) in plan.items() if action == "skip"]
+        if skipped:
+            self.display("WARN", COMPONENT, f"{recording.name}: not replaying " +
+                         "; ".join(skipped))
         pubs = {}
         for bag in bags:
             for topic in bag.get_type_and_topic_info().topics:
-                if topic in pubs or topic in skip or topic in arm_of_topic:
+                if topic in pubs or plan[topic][0] not in ("publish", "command"):
                     continue
                 _, msg, _, header = next(bag.read_messages(topics=[topic],
                                                            return_connection_header=True))
                 latch = header.get("latching", header.get(b"latching")) in ("1", b"1")
-                pubs[topic] = rospy.Publisher(topic, type(msg), queue_size=100, latch=latch)
+                pubs[topic] = rospy.Publisher(topic, type(msg), queue_size=100,
+                                              latch=latch and plan[topic][0] == "publish")
+        safety = None
         if drive_arms:
             arms = list(recording.arm_topics) or list(ARMS)
             for arm in arms:
@@ -206,43 +243,59 @@ class BagPlayer(Player):
                     self._arm_pubs[arm] = rospy.Publisher(self.arm_topics[arm], JointTrajectory,
                                                           queue_size=10)
             pubs.update({f"arm:{a}": self._arm_pubs[a] for a in arms})
+            pose = {j: float(v) for arm, q in q_now.items() for j, v in zip(ARMS[arm], q)}
+            safety = ReplaySafety(self.replay_speed_fraction, self.speed_fraction, pose)
         self._wait_for_subscribers(pubs)
         if self._stop.is_set():
             return False
+        try:
+            return self._stream(recording, bags, plan, pubs, safety)
+        finally:
+            note = safety.summary(recording.duration) if safety is not None else None
+            if note:
+                self.display("WARN", COMPONENT, f"{recording.name}: {note}")
 
-        last = {}
-        if drive_arms:
+    def _stream(self, recording, bags, plan, pubs, safety):
+        if safety is not None:
             first = self._first_pose(recording, bags)
             if not first:
                 raise RuntimeError("no valid arm pose in the recording")
-            times, samples = lead_in_for_arms({a: q_now[a] for a in first}, first,
-                                              self.speed_fraction, self.rate_hz,
-                                              self.min_lead_in_s)
+            times, steps = safety.lead_in(first, self.rate_hz, self.min_lead_in_s)
             self.display("INFO", COMPONENT, f"moving the arms to the recording's first pose "
                          f"in {times[-1]:.1f} s")
             period = times[0]
             t0 = time.monotonic()
-            for k, t in enumerate(times):
+            for t, step in zip(times, steps):
                 if self._stop.wait(max(0.0, t0 + t - period - time.monotonic())):
                     return False
-                for arm, qs in samples.items():
-                    self._send(arm, qs[k], period)
-                    last[arm] = (None, qs[k])
+                for arm, res in step.items():
+                    self._publish(self._arm_pubs[arm], ARMS[arm], res)
+                # A re-timed sample (the measured pose was outside a limit) delays the rest.
+                t0 += max(res.added_s for res in step.values())
 
         start = min(bag.get_start_time() for bag in bags if bag.get_message_count())
         streams = [bag.read_messages() for bag in bags]
         wall0 = time.monotonic()
+        state_t = {}
         for topic, msg, stamp in heapq.merge(*streams, key=lambda m: m.timestamp):
             t = stamp.to_sec() - start
-            if self._stop.wait(max(0.0, wall0 + t - time.monotonic())):
+            delay = safety.delay_at(t) if safety is not None else 0.0
+            if self._stop.wait(max(0.0, wall0 + t + delay - time.monotonic())):
                 return False
-            if topic in arm_of_topic:
-                self._replay_command(arm_of_topic[topic], msg, t, last)
-            elif drive_arms and not recording.arm_topics and topic == self.joint_states_topic:
+            action, detail = plan.get(topic, ("skip", ""))
+            if action == "arm":
+                self._replay_command(safety, topic, self._arm_pubs[detail], msg, t, ARMS[detail])
+            elif action == "command":
+                self._replay_command(safety, topic, pubs[topic], msg, t, ARM_JOINTS)
+            elif action == "source" and safety is not None and recording.from_joint_states:
                 for arm, q in arm_vectors(msg.name, msg.position).items():
                     if arm in self._arm_pubs:
-                        self._command_from_state(arm, q, t, last)
-            elif topic in pubs:
+                        dt = t - state_t.get(arm, t - 1.0 / self.rate_hz)
+                        state_t[arm] = t
+                        res = safety.command(topic, list(ARMS[arm]),
+                                             [(q, min(max(dt, 0.01), 0.5))], t, ARMS[arm])
+                        self._publish(self._arm_pubs[arm], ARMS[arm], res)
+            elif action == "publish":
                 pubs[topic].publish(msg)
         return True
 
@@ -262,61 +315,39 @@ class BagPlayer(Player):
                     return
 
     def _first_pose(self, recording, bags):
-        """{arm: first valid 5-vector} of the recording's arm commands or /joint_states."""
+        """{arm: first finite 5-vector} of the recording's robot commands or /joint_states."""
         first = {}
         wanted = {t: a for a, t in recording.arm_topics.items()}
-        topics = list(wanted) or [self.joint_states_topic]
+        topics = list(wanted) + list(recording.command_topics)
+        needed = set(wanted.values()) if wanted and not recording.command_topics else set(ARMS)
         for bag in bags:
-            for topic, msg, _ in bag.read_messages(topics=topics):
-                if wanted:
-                    arm = wanted[topic]
-                    if arm not in first:
+            for topic, msg, _ in bag.read_messages(topics=topics or [self.joint_states_topic]):
+                if topics:
+                    arms = [wanted[topic]] if topic in wanted else list(ARMS)
+                    for arm in arms:
                         q = _trajectory_first(msg, ARMS[arm])
-                        if q is not None:
-                            first[arm] = sanitise(ARMS[arm], q)
+                        if arm not in first and q is not None:
+                            first[arm] = q
                 else:
                     for arm, q in arm_vectors(msg.name, msg.position).items():
-                        first.setdefault(arm, sanitise(ARMS[arm], q))
-                if len(first) == (len(wanted) or len(ARMS)):
-                    break
-        return {a: q for a, q in first.items() if q is not None}
+                        first.setdefault(arm, q)
+                if needed <= set(first):
+                    return first
+        return first
 
-    def _replay_command(self, arm, msg, t, last):
-        joints = ARMS[arm]
-        index = {n: i for i, n in enumerate(msg.joint_names)}
-        if not all(j in index for j in joints):
+    def _replay_command(self, safety, topic, pub, msg, t, joints):
+        points = [(p.positions, p.time_from_start.to_sec()) for p in msg.points]
+        self._publish(pub, list(msg.joint_names),
+                      safety.command(topic, list(msg.joint_names), points, t, joints))
+
+    def _publish(self, pub, names, result):
+        """Send what the rule let through (nothing when it refused the message)."""
+        if result.refused or not result.points:
             return
-        points = []
-        prev_t, prev_q = last.get(arm, (None, None))
-        for p in msg.points:
-            if len(p.positions) < len(msg.joint_names):
-                return
-            q = sanitise(joints, [p.positions[index[j]] for j in joints], prev_q,
-                         None if prev_t is None else max(t - prev_t, 1e-3),
-                         self.replay_speed_fraction)
-            if q is None:
-                return  # a NaN never reaches the robot; the previous pose holds
-            points.append(JointTrajectoryPoint(positions=list(q),
-                                               time_from_start=p.time_from_start))
-            prev_q = q
-        if points:
-            traj = JointTrajectory(joint_names=list(joints), points=points)
-            self._arm_pubs[arm].publish(traj)
-            last[arm] = (t, prev_q)
-
-    def _command_from_state(self, arm, q, t, last):
-        prev_t, prev_q = last.get(arm, (None, None))
-        dt = None if prev_t is None else max(t - prev_t, 1e-3)
-        q = sanitise(ARMS[arm], q, prev_q, dt, self.replay_speed_fraction)
-        if q is None:
-            return
-        self._send(arm, q, min(max(dt or 1.0 / self.rate_hz, 0.01), 0.5))
-        last[arm] = (t, q)
-
-    def _send(self, arm, q, reach_in_s):
-        point = JointTrajectoryPoint(positions=[float(x) for x in q],
-                                     time_from_start=rospy.Duration.from_sec(reach_in_s))
-        self._arm_pubs[arm].publish(JointTrajectory(joint_names=list(ARMS[arm]), points=[point]))
+        points = [JointTrajectoryPoint(positions=[float(x) for x in q],
+                                       time_from_start=rospy.Duration.from_sec(tfs))
+                  for q, tfs in result.points]
+        pub.publish(JointTrajectory(joint_names=list(names), points=points))
 
 
 def _trajectory_first(msg, joints):
@@ -326,7 +357,8 @@ def _trajectory_first(msg, joints):
     positions = msg.points[0].positions
     if len(positions) < len(msg.joint_names):
         return None
-    return [positions[index[j]] for j in joints]
+    q = [positions[index[j]] for j in joints]
+    return q if all(math.isfinite(v) for v in q) else None
 
 
 def _active(path):
