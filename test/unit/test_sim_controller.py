@@ -29,7 +29,7 @@ def test_starts_at_rest_and_holds():
     rest = np.array([REST_POSTURE[n] for n in ARM_JOINTS])
     assert np.allclose(pos, rest)
     assert ctl.counters == {"received": 0, "accepted": 0, "refused": 0, "clamped": 0,
-                            "speed_limited": 0}
+                            "speed_limited": 0, "collision_clamped": 0, "collision_limited": 0}
 
 
 @pytest.mark.parametrize("names, points, words", [
@@ -192,3 +192,26 @@ def test_clock_standing_still_moves_nothing():
     assert not vel.any()
     pos, _ = ctl.step(4.0)      # a clock going back (bag loop, sim time reset)
     assert pos[I["LShoulderPitch"]] == pytest.approx(REST_POSTURE["LShoulderPitch"])
+
+
+def test_collision_limit_is_enforced_and_counted_like_the_joint_limits():
+    from peppertrace.core.pepper import COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, within_limits
+    ctl = SimController()
+    ctl.step(0.0)
+    # Asked into the zone (yaw past -60 deg, roll past -78 deg): the roll gives way.
+    names = list(LEFT_ARM_JOINTS)
+    assert ctl.accept(names, [(2.0, [1.0, 0.3, -1.5, -1.55, 0.0])], now=0.0) == 1
+    assert ctl.counters["collision_clamped"] == 1 and ctl.counters["clamped"] == 0
+    _, pos = run(ctl, 0.0, 3.0)
+    assert all(within_limits(p) for p in pos)
+    assert pos[-1][I["LElbowRoll"]] == pytest.approx(-COLLISION_ELBOW_ROLL)
+    # Only the roll named, the yaw already in the zone's range: clamped from the current yaw.
+    assert ctl.accept(["LElbowRoll"], [(1.0, [-1.55])], now=3.0) == 1
+    # Two allowed points whose straight line cuts the zone: the motion stops at its edge.
+    ctl.accept(names, [(0.1, [1.0, 0.3, -0.5, -1.5, 0.0])], now=3.0)
+    run(ctl, 3.02, 6.0)
+    ctl.accept(names, [(0.3, [1.0, 0.3, -1.5, -1.3, 0.0])], now=6.0)
+    _, pos = run(ctl, 6.02, 8.0)
+    assert all(within_limits(p) for p in pos)
+    assert ctl.counters["collision_limited"] > 0
+    assert pos[-1][I["LElbowYaw"]] == pytest.approx(-1.5)

@@ -13,20 +13,31 @@ Semantics, as ROS's joint_trajectory_controller (which pepper_dcm runs):
   none) where they are;
 - between points the position is interpolated linearly.
 On top of that the simulated robot is a safe one: positions outside Pepper's limits are clamped
-(and counted) and no joint moves faster than its maximum velocity (counted too), so a command
-that asks too much shows up in the report instead of on a real arm.
+(and counted), so are positions inside the elbow collision zone (`collision_clamped`), no
+joint moves faster than its maximum velocity (counted too), and a motion that would enter the
+collision zone between two points stops at its edge (`collision_limited`), so a command that
+asks too much shows up in the report instead of on a real arm.
 """
 import math
 
 import numpy as np
 
-from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
-                                     REST_POSTURE, RIGHT_ARM_JOINTS)
+from peppertrace.core.command_rule import COLLISION_PAIRS
+from peppertrace.core.pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW,
+                                     JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY, REST_POSTURE,
+                                     RIGHT_ARM_JOINTS)
 
 ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
 _INDEX = {name: i for i, name in enumerate(ARM_JOINTS)}
 # Rounding in the float arithmetic of a plan that is exactly at the limit is not a violation.
 _SPEED_TOLERANCE = 1e-9
+# (yaw index, roll index, sign) of the elbow collision limit, as the command rule has it.
+_PAIRS = [(ARM_JOINTS.index(y), ARM_JOINTS.index(r), s) for y, r, s in COLLISION_PAIRS]
+_EDGE = math.nextafter(COLLISION_ELBOW_YAW, 0.0)
+
+
+def _in_zone(yaw, roll, sign):
+    return sign * yaw >= COLLISION_ELBOW_YAW and sign * roll > COLLISION_ELBOW_ROLL + 1e-9
 
 
 class TrajectoryRejected(ValueError):
@@ -122,7 +133,7 @@ class SimController:
         self._holds = self.positions.copy()
         self._last = None
         self.counters = {"received": 0, "accepted": 0, "refused": 0, "clamped": 0,
-                         "speed_limited": 0}
+                         "speed_limited": 0, "collision_clamped": 0, "collision_limited": 0}
         self.last_refusal = None
 
     def report(self):
@@ -153,6 +164,9 @@ class SimController:
         clamped = np.clip(positions, self.lower[idx], self.upper[idx])
         n_clamped = int(np.count_nonzero(clamped != positions))
         self.counters["clamped"] += n_clamped
+        n_collision = self._collision_clamp(idx, clamped)
+        self.counters["collision_clamped"] += n_collision
+        n_clamped += n_collision
         absolute = start + times
         future = absolute > now
         for col, j in enumerate(idx):
@@ -166,6 +180,27 @@ class SimController:
             knot_p = np.concatenate(([self.positions[j]], clamped[future, col]))
             self._plans[j] = (knot_t, knot_p)
         return n_clamped
+
+    def _collision_clamp(self, idx, rows):
+        """Pepper's elbow collision limit on requested points (rows of joints `idx`), in
+        place, a missing half of a pair taken from the current position; returns how many
+        positions it changed. As on the robot, the roll gives way; the yaw only when the
+        trajectory does not name the roll."""
+        col = {j: c for c, j in enumerate(idx)}
+        changed = 0
+        for y, r, sign in _PAIRS:
+            if y not in col and r not in col:
+                continue
+            for row in rows:
+                yaw = row[col[y]] if y in col else self.positions[y]
+                roll = row[col[r]] if r in col else self.positions[r]
+                if _in_zone(yaw, roll, sign):
+                    if r in col:
+                        row[col[r]] = sign * COLLISION_ELBOW_ROLL
+                    else:
+                        row[col[y]] = sign * _EDGE
+                    changed += 1
+        return changed
 
     def desired(self, now):
         """Where the trajectories want each joint at `now` (within limits), as a (10,) array."""
@@ -199,6 +234,20 @@ class SimController:
             self.counters["speed_limited"] += 1
         moved = np.clip(wanted, -reach, reach)
         new = np.clip(self.positions + moved, self.lower, self.upper)
+        # Each joint moving on its own at its own speed can take the forearm into the torso
+        # between two allowed points: the yaw waits at the zone's edge until the roll is out.
+        for y, r, sign in _PAIRS:
+            if not _in_zone(new[y], new[r], sign):
+                continue
+            self.counters["collision_limited"] += 1
+            if sign * self.positions[y] < COLLISION_ELBOW_YAW:
+                new[y] = sign * _EDGE
+            elif sign * self.positions[r] <= COLLISION_ELBOW_ROLL:
+                new[r] = sign * COLLISION_ELBOW_ROLL
+            else:
+                # Started inside the zone (a start pose): the roll moves out at its speed.
+                out = min(float(reach[r]), sign * self.positions[r] - COLLISION_ELBOW_ROLL)
+                new[r] = self.positions[r] - sign * out
         self.velocities = (new - self.positions) / dt
         self.positions = new
         return self.positions.copy(), self.velocities.copy()
