@@ -24,7 +24,7 @@ from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, 
                                      RIGHT_ARM_JOINTS)
 from peppertrace.core import skeletal_config
 from peppertrace.core.recorder_config import load as load_recorder_config
-from peppertrace.core.replay import sanitise
+from peppertrace.core.command_rule import RuleChecker
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
 
 pytestmark = pytest.mark.ros
@@ -151,18 +151,19 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
         rec = recorded[arm]
         n = len(rec)
         assert len(sent) >= n, f"the replay sent {len(sent)} {arm} commands, recorded {n}"
-        # After the lead-in, the replay sends the recording at its recorded pace; its safety
-        # rule may only slow a step that asks for more than the joints' maximum speed (a
-        # processing stall in the skeletal model makes such steps: see the demo report).
+        # After the lead-in, the replay sends the recorded poses; the command rule may only
+        # take more time for a step that asks for more than replay.speed_fraction of the
+        # joints' maximum speed (a processing stall in the skeletal model makes such steps).
         replayed = sent[-n:]
-        expected, prev = [], None
-        for i, (t, q) in enumerate(rec):
-            dt = None if i == 0 else max(t - rec[i - 1][0], 1e-3)
-            prev = sanitise(joints, q, prev, dt, REPLAY_SPEED_FRACTION)
-            expected.append(prev)
         got = np.array([c[2] for c in replayed])
-        assert np.allclose(got, np.array(expected), atol=1e-9), \
-            np.degrees(np.abs(got - np.array(expected))).max()
+        expected = np.array([q for _, q in rec])
+        assert np.allclose(got, expected, atol=1e-9), np.degrees(np.abs(got - expected)).max()
+        checker = RuleChecker(REPLAY_SPEED_FRACTION, dict(zip(joints, sent[0][2])))
+        for t, m in listener.got[arm]:
+            if start <= t <= end:
+                checker.check(m.joint_names, [(p.positions, p.time_from_start.to_sec())
+                                              for p in m.points])
+        assert checker.found == [], [str(v) for v in checker.found[:5]]
         first_due = replayed[0][0] + replayed[0][1]
         states = []
         for t, m in listener.got["joint_states"]:
