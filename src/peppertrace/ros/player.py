@@ -19,7 +19,7 @@ import rospy
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from peppertrace.core import demo_library as lib
+from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import InterfaceError, Player
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.core.record_topics import topic_roles
