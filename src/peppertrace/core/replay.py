@@ -104,7 +104,7 @@ def replay_source(data_dir, extra_roots, what):
     """
     from pathlib import Path
 
-    from peppertrace.core import demo_library as lib
+    from peppertrace.core import recordings as lib
     from peppertrace.core.interfaces import InterfaceError
     shown = what if len(what) <= 80 else what[:77] + "..."
     try:
