@@ -3,7 +3,13 @@
 One object per stream of frames (the node, the offline command, the benchmark all use it),
 so that filter state and the safety stage's last command belong to that stream. The filter
 is designed from the stream's real frame rate (a filter designed for another rate cuts at
-the wrong frequency), so it is built at the first frame, from ``rate_hz``.
+the wrong frequency), so it is built at the first frame, from ``rate_hz``; a filter that
+cannot be built for that rate (a butterworth cutoff over half of it) falls back to ``none``
+and says so once in ``notice``, rather than leaving the stream without commands.
+
+What is sent goes through the one command rule (`trajectories`), seeded with the robot's
+measured pose when a demonstration starts (`seed`), so even the first command after
+START_DEMONSTRATE takes the time its move needs from where the arms really are.
 """
 from collections import namedtuple
 
@@ -41,20 +47,52 @@ class ArmPipeline:
         self.filter_params = dict(filter_params or {})
         self.speed_fraction = speed_fraction
         self.counts = {"frames": 0, "tracked": 0, "clamped": 0, "speed_limited": 0, "refused": 0}
+        self.notice = None
         self.reset()
 
     def filter_names(self):
         return list(self._filters.filter_names())
 
-    def reset(self, rate_hz=None):
-        """Forget the past (a new demonstration): fresh filter window and safety state."""
+    def reset(self, rate_hz=None, pose=None):
+        """Forget the past (a new demonstration): fresh filter window and safety state.
+
+        `pose` ({joint: angle}, e.g. from /joint_states) is where the robot is now.
+        """
+        from .command_rule import CommandRule
         from .safety import SafetyStage
         if rate_hz:
             self.rate_hz = float(rate_hz)
-        self.filter = self._filters.SwitchableFilter(self.filter_name, self.rate_hz,
-                                                     self.filter_params)
+        try:
+            self.filter = self._filters.SwitchableFilter(self.filter_name, self.rate_hz,
+                                                         self.filter_params)
+        except ValueError as exc:
+            self.notice = (f"filter {self.filter_name} cannot run at the measured "
+                           f"{self.rate_hz:.1f} frames/s ({exc}): using none instead until "
+                           "the next demonstration; choose another filter or cutoff")
+            self.filter = self._filters.SwitchableFilter("none", self.rate_hz,
+                                                         self.filter_params)
         self.safety = SafetyStage(speed_fraction=self.speed_fraction)
+        self.rule = CommandRule(self.speed_fraction, allow_unseeded=True)
         self._previous = None
+        self.seed(pose)
+
+    def seed(self, pose):
+        """Start the safety stage and the command rule from the measured `pose` (or nothing)."""
+        from .pepper import ARM_JOINTS
+        self.rule.seed(pose)
+        if all(j in self.rule.last for j in ARM_JOINTS):
+            self.safety.reset([self.rule.last[j] for j in ARM_JOINTS],
+                              first_dt=1.0 / self.rate_hz)
+
+    def trajectories(self, command, min_time_s):
+        """{arm: RuleResult} for publishing `command` (10-vector), each arm's single point at
+        least `min_time_s` ahead and as far ahead as its move needs (the one command rule)."""
+        from .pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+        out = {}
+        for arm, joints, values in (("left", LEFT_ARM_JOINTS, command[:5]),
+                                    ("right", RIGHT_ARM_JOINTS, command[5:])):
+            out[arm] = self.rule.apply(joints, [([float(v) for v in values], min_time_s)])
+        return out
 
     def set_filter(self, name):
         """Switch filter; ValueError (listing the valid names) for an unknown one."""

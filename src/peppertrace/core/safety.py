@@ -1,9 +1,13 @@
-"""The last stage before a robot: limits, the elbow collision limit, speed, and NaN refusal.
+"""The live path's per-frame safety stage: limits, the elbow collision limit, speed, NaN refusal.
 
 `SafetyStage.apply(vector10, t)` returns the command to send and a SafetyReport saying what
-it changed. Order: refuse non-finite input, clamp to the limits (collision limit included),
-then limit each joint's speed to `speed_fraction` of its maximum over the time since the
-last command, keeping the speed-limited step out of the collision zone.
+it changed. Order: refuse non-finite input, clamp to the limits (collision limit included,
+with the one command rule's clamp: peppertrace.core.command_rule), then limit each joint's
+speed to `speed_fraction` of its maximum over the image time since the last command, keeping
+the speed-limited step out of the collision zone. Limiting the position (not the time) is
+what a live stream needs: the next frame's command would replace a re-timed one anyway. What
+is published then still goes through CommandRule.apply (ArmPipeline.trajectories), which
+gives each message the time its move needs from the previous command or the measured pose.
 
 Refused input (NaN/inf anywhere) holds the last safe command. Before any safe command exists
 there is nothing safe to hold, so the stage answers None for the command (and says so in the
@@ -17,20 +21,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, LOWER,
-                     MAX_VELOCITY_VECTOR, UPPER, clamp_to_limits)
+from .command_rule import CommandRule
+from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW,
+                     MAX_VELOCITY_VECTOR, clamp_to_limits)
 
 _EDGE = COLLISION_ELBOW_YAW - 1e-6
-_LOWER = LOWER.tolist()
-_UPPER = UPPER.tolist()
 _isfinite = math.isfinite
-
-
-def _collision_clamp(v):
-    if v[2] <= -COLLISION_ELBOW_YAW and v[3] < -COLLISION_ELBOW_ROLL:
-        v[3] = -COLLISION_ELBOW_ROLL
-    if v[7] >= COLLISION_ELBOW_YAW and v[8] > COLLISION_ELBOW_ROLL:
-        v[8] = COLLISION_ELBOW_ROLL
 
 
 def _keep_out_of_collision(v, last):
@@ -67,24 +63,33 @@ class SafetyStage:
             raise ValueError(f"safety.speed_fraction = {speed_fraction!r}: expected a number "
                              "in (0, 1] (the fraction of each joint's maximum speed)")
         self.speed_fraction = float(speed_fraction)
+        self.rule = CommandRule(speed_fraction, allow_unseeded=True)
         vmax = MAX_VELOCITY_VECTOR if max_velocity is None else np.asarray(max_velocity, float)
         self.max_step_speed = vmax * self.speed_fraction
         self._max_step_speed = self.max_step_speed.tolist()
         self.last_list = None
         self.last = None
         self.last_t = None
+        self._first_dt = None
         self.counters = {"commands": 0, "refused": 0, "clamped": 0, "speed_limited": 0}
 
-    def reset(self, last_command=None, t=None):
-        """Start again; with `last_command`, from where the robot is (e.g. its joint states)."""
+    def reset(self, last_command=None, t=None, first_dt=None):
+        """Start again; with `last_command`, from where the robot is (e.g. its joint states).
+
+        `t` is the time of `last_command` on the frames' clock; when it is not known (a
+        measured pose), `first_dt` is taken as the time before the first command (e.g. one
+        frame period), so that the first step from the measured pose is speed-limited too.
+        """
         self.last = None
         self.last_t = None
+        self._first_dt = None
         if last_command is not None:
             v = np.array(last_command, dtype=float)
             if v.shape == (10,) and np.all(np.isfinite(v)):
                 self.last = clamp_to_limits(v)
                 self.last_list = self.last.tolist()
                 self.last_t = t
+                self._first_dt = first_dt if t is None else None
 
     def apply(self, vector, t):
         """(command 10-vector or None, SafetyReport) for the wanted angles `vector` at time t."""
@@ -99,11 +104,15 @@ class SafetyStage:
             x = []
         if len(x) != 10 or not all(map(_isfinite, x)):
             return self._refuse(x, report)
-        c = [lo if v < lo else (hi if v > hi else v) for v, lo, hi in zip(x, _LOWER, _UPPER)]
-        _collision_clamp(c)
+        clamped = self.rule.clamp(dict(zip(ARM_JOINTS, x)), {})
+        c = [clamped[j] for j in ARM_JOINTS]
         report.clamped = [j for j, a, b in zip(ARM_JOINTS, x, c) if a != b]
+        dt = None
         if self.last is not None and self.last_t is not None:
             dt = float(t) - self.last_t
+        elif self.last is not None and self._first_dt is not None:
+            dt = self._first_dt
+        if dt is not None:
             dt = dt if dt > 0.0 else 0.0
             last = self.last_list
             limited = []
