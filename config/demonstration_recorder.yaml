@@ -12,6 +12,8 @@ data_logger:
   demo_name: demo
 replay:
   lead_in_speed_fraction: 0.2
+  extra_roots: []      # folders besides data_dir that START_REPLAY may read (e.g. offline output)
+  command_topics: []   # more JointTrajectory robot topics to replay through the safety rule
 inputs:
   keyboard: {}
   pedal: null

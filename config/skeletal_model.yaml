@@ -17,6 +17,7 @@ skeletal_model_feed_topic: /mediapipe/image_feed
 
 # --- this implementation
 camera_info_topic: /camera/color/camera_info
+joint_states_topic: /joint_states   # the robot's measured pose: demonstrations start from it
 joint_angles_topic: /peppertrace/joint_angles
 events_topic: /peppertrace/skeletal_model/events
 system_logs_topic: /gui/system_logs

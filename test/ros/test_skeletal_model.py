@@ -137,3 +137,66 @@ def test_idle_until_enabled_and_filter_command(roscore, rospy_node, tmp_path):
         cmd.unregister()
         if rospy.has_param("/stub_camera/go"):
             rospy.delete_param("/stub_camera/go")
+
+
+def test_demonstration_starts_from_the_measured_pose_and_a_bad_filter_falls_back(
+        roscore, rospy_node, tmp_path):
+    """Issue 11 item 6: the first command after enabling is speed-limited against the robot's
+    /joint_states pose, and a butterworth that cannot run at the measured 4 frames/s falls
+    back to `none` with one warning instead of stopping the worker."""
+    import threading
+
+    import yaml
+    from std_srvs.srv import SetBool
+
+    from peppertrace.core.command_rule import RuleChecker
+    from peppertrace.core.pepper import ARM_JOINTS, MAX_VELOCITY, REST_POSTURE
+    rospy = rospy_node
+    cfg = yaml.safe_load((Path(__file__).parents[2] / "config" / "skeletal_model.yaml").read_text())
+    cfg.update(filter="butterworth", filter_params={"butterworth": {"cutoff_hz": 2.0}})
+    config = tmp_path / "skeletal_model.yaml"
+    config.write_text(yaml.safe_dump(cfg))
+    # The robot's arms are raised forward; the man in the photo holds his out to the sides.
+    measured = dict(REST_POSTURE, LShoulderPitch=-1.0, RShoulderPitch=-1.0)
+    js = rospy.Publisher("/joint_states", JointState, queue_size=5)
+    stop = threading.Event()
+
+    def robot():
+        while not stop.wait(0.02):
+            js.publish(JointState(name=list(ARM_JOINTS), position=[measured[j] for j in ARM_JOINTS]))
+    threading.Thread(target=robot, daemon=True).start()
+    col = Collector(rospy, TOPICS)
+    launch = Launch(roscore, "skeletal_model.launch", "unit_test:=true", "start_enabled:=false",
+                    f"config:={config}", "stub_count:=40", "stub_period:=0.25",
+                    "stub_wait_for_go:=true", log=tmp_path / "launch.log")
+    try:
+        assert wait_for(col.connected, 60), launch.output()[-3000:]
+        rospy.set_param("/stub_camera/go", True)
+        assert wait_for(lambda: "published image pair 4/40" in launch.output(), 30)
+        rospy.wait_for_service("/skeletal_model/enable", 10)
+        assert rospy.ServiceProxy("/skeletal_model/enable", SetBool)(True).success
+        assert wait_for(lambda: len(col.get(LEFT)) >= 6, 60), launch.output()[-3000:]
+        processed = last_status(col).get("processed", 0)
+        assert wait_for(lambda: last_status(col).get("processed", 0) > processed + 2, 30)
+    finally:
+        stop.set()
+        launch.stop()
+        col.close()
+        js.unregister()
+        if rospy.has_param("/stub_camera/go"):
+            rospy.delete_param("/stub_camera/go")
+    logs = [m.data for m in col.get("/gui/system_logs")]
+    fallback = [l for l in logs if "cannot run at the measured" in l]
+    assert len(fallback) == 1 and fallback[0].startswith("[WARN]"), logs
+    assert "butterworth" in fallback[0] and "using none" in fallback[0]
+    left, right = col.get(LEFT), col.get(RIGHT)
+    first = left[0].points[0]
+    reach = 0.5 * MAX_VELOCITY["LShoulderPitch"] * 0.25 * 1.2   # one frame at half speed
+    assert abs(first.positions[0] - measured["LShoulderPitch"]) <= reach, first.positions
+    checker = RuleChecker(0.5, measured)
+    for lm, rm in zip(left, right):
+        for m in (lm, rm):
+            checker.check(m.joint_names, [(p.positions, p.time_from_start.to_sec())
+                                          for p in m.points])
+    assert checker.found == [], [str(v) for v in checker.found[:5]]
+    assert "Traceback" not in launch.output()

@@ -110,13 +110,3 @@ def test_min_jerk_duration_keeps_peak_speed_under_fraction():
         assert not rep.speed_limited, rep
     assert len(ARM_JOINTS) == 10
 
-
-def test_step_duration_leaves_the_arm_time_for_the_move():
-    from peppertrace.core.pepper import MAX_VELOCITY_VECTOR
-    from peppertrace.core.safety import step_duration
-    prev = np.zeros(10)
-    cmd = prev.copy()
-    cmd[0] = 0.5 * MAX_VELOCITY_VECTOR[0] * 0.4   # 0.4 s of motion at half speed
-    assert step_duration(prev, cmd, 0.5, minimum=1 / 60) == pytest.approx(0.4)
-    assert step_duration(prev, prev, 0.5, minimum=1 / 60) == pytest.approx(1 / 60)
-    assert step_duration(None, cmd, 0.5, minimum=0.05) == 0.05

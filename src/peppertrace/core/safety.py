@@ -145,18 +145,3 @@ class SafetyStage:
         self.counters["refused"] += 1
         return (None if self.last is None else self.last.copy()), report
 
-
-def step_duration(previous, command, speed_fraction, minimum=0.0):
-    """Seconds a move from `previous` to `command` (10-vectors) needs at `speed_fraction`
-    of each joint's maximum speed, at least `minimum`.
-
-    A command's time_from_start must leave the robot this long: the speed limit above counts
-    from the image stamps, so after a processing stall a late frame's command is followed
-    within milliseconds by a fresh one far away, and a fixed one-frame time_from_start would
-    ask the arm for many times its maximum speed.
-    """
-    if previous is None:
-        return float(minimum)
-    step = np.abs(np.asarray(command, float) - np.asarray(previous, float))
-    need = float(np.max(step / (MAX_VELOCITY_VECTOR * speed_fraction)))
-    return max(float(minimum), need if math.isfinite(need) else float(minimum))

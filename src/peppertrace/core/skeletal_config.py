@@ -56,6 +56,8 @@ SCHEMA = {
     # --- this implementation
     "camera_info_topic": (str, "/camera/color/camera_info",
                           "colour CameraInfo; its K wins over camera_intrinsics", ros_name),
+    "joint_states_topic": (str, "/joint_states", "the robot's measured joints: the safety "
+                           "stage starts from them when demonstrating starts", ros_name),
     "joint_angles_topic": (str, "/peppertrace/joint_angles",
                            "the ten commanded angles as sensor_msgs/JointState", ros_name),
     "events_topic": (str, "/peppertrace/skeletal_model/events",

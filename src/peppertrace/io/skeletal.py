@@ -36,6 +36,7 @@ class SkeletalPipeline:
         self.filter_name = cfg["filter"]
         self.arms = None
         self.rate_hz = None
+        self.pose = None
         # Seconds the last frame spent in MediaPipe (for the node's timing report).
         self.last_inference_s = 0.0
         # Check the filter name now, not at the first person in front of the camera.
@@ -44,11 +45,14 @@ class SkeletalPipeline:
     def _new_arms(self, rate_hz):
         self.arms = ArmPipeline(self.filter_name, rate_hz, self.cfg["filter_params"],
                                 self.cfg["speed_fraction"])
+        self.arms.seed(self.pose)
         return self.arms
 
-    def reset(self, rate_hz=None):
-        """A new stream: the filter is rebuilt for ``rate_hz`` at the next frame."""
+    def reset(self, rate_hz=None, pose=None):
+        """A new stream: the filter is rebuilt for ``rate_hz`` at the next frame, and the
+        safety stage and command rule start from the robot's measured ``pose`` (if known)."""
         self.rate_hz = rate_hz
+        self.pose = pose
         self.arms = None
 
     def filter_names(self):

@@ -28,7 +28,6 @@ from ..core import commands, skeletal_config
 from ..core.config import ConfigError, check_config
 from ..core.depth import (depth_scale_for_encoding, intrinsics_from_matrix, scale_intrinsics)
 from ..core.pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
-from ..core.safety import step_duration
 from .images import bgr_message, image_view
 
 COMPONENT = "Skeletal Model"
@@ -38,6 +37,8 @@ COLOR_ENCODINGS = {"bgr8": (3, None, "bgr"), "rgb8": (3, None, "rgb"),
                    "bgra8": (4, cv2.COLOR_BGRA2BGR, "bgr"), "rgba8": (4, cv2.COLOR_RGBA2RGB, "rgb"),
                    "mono8": (1, cv2.COLOR_GRAY2RGB, "rgb")}
 DEPTH_DTYPES = {"16UC1": np.uint16, "mono16": np.uint16, "32FC1": np.float32}
+# A pose older than this is not where the arms are now (the robot may have moved since).
+POSE_MAX_AGE_S = 1.0
 TIMING_STAGES = ("transport", "wait", "convert", "inference", "rest", "publish", "frame")
 DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
@@ -100,7 +101,7 @@ class SkeletalModelNode:
         self._latency = deque(maxlen=300)
         self._timing = deque(maxlen=300)
         self._done_at = deque(maxlen=30)     # monotonic end times of the latest inferences
-        self._last_command = None           # the latest command published
+        self._measured = (None, {})         # (monotonic time, {joint: angle}) of /joint_states
         self._started = time.monotonic()
 
         c = cfg
@@ -128,6 +129,8 @@ class SkeletalModelNode:
                                          queue_size=1, tcp_nodelay=True)
         self.sub_cmd = rospy.Subscriber(c["gui_commands_topic"], String, self._on_command,
                                         queue_size=10)
+        self.sub_js = rospy.Subscriber(c["joint_states_topic"], JointState,
+                                       self._on_joint_states, queue_size=1)
         self.srv = rospy.Service(c["enable_service"], SetBool, self._on_enable)
         self.worker = threading.Thread(target=self._work, name="skeletal_inference", daemon=True)
         self.worker.start()
@@ -219,6 +222,14 @@ class SkeletalModelNode:
         with self._cond:
             self._pending_filter = name
 
+    def _on_joint_states(self, msg):
+        self._measured = (time.monotonic(), dict(zip(msg.name, msg.position)))
+
+    def measured_pose(self):
+        """The robot's arm joints from /joint_states, if heard within POSE_MAX_AGE_S."""
+        t, pose = self._measured
+        return pose if t is not None and time.monotonic() - t <= POSE_MAX_AGE_S else None
+
     def _on_enable(self, req):
         with self._cond:
             changed = self._enabled != bool(req.data)
@@ -255,17 +266,21 @@ class SkeletalModelNode:
                 item, self._slot = self._slot, None
                 reset, self._pending_reset = self._pending_reset, False
                 new_filter, self._pending_filter = self._pending_filter, None
-            if reset:
-                self.pipeline.reset(self.frame_rate() or 15.0)
-                self._person = None
-            if new_filter:
-                try:
-                    self.pipeline.set_filter(new_filter)
-                    self.log("INFO", f"filter set to {new_filter}")
-                except ValueError as exc:
-                    self.log("ERROR", f"{exc}")
             try:
+                if reset:
+                    self.pipeline.reset(self.frame_rate() or 15.0, pose=self.measured_pose())
+                    self._person = None
+                if new_filter:
+                    try:
+                        self.pipeline.set_filter(new_filter)
+                        self.log("INFO", f"filter set to {new_filter}")
+                    except ValueError as exc:
+                        self.log("ERROR", f"{exc}")
                 self._process(*item)
+                arms = self.pipeline.arms
+                if arms is not None and arms.notice:
+                    self.log("WARN", arms.notice)
+                    arms.notice = None
             except Exception as exc:  # one bad frame must never stop the node
                 self.report_once(f"error:{type(exc).__name__}", f"frame failed: {exc!r}")
 
@@ -391,17 +406,18 @@ class SkeletalModelNode:
         if not np.all(np.isfinite(command)):
             return
         rate = self.frame_rate() or 15.0
-        # Never less than the move needs at the configured speed (see safety.step_duration).
-        tfs = rospy.Duration.from_sec(step_duration(
-            self._last_command, command, self.cfg["speed_fraction"],
-            self.cfg["command_time_s"] or 1.0 / rate))
-        self._last_command = np.array(command, dtype=float)
-        for pub, names, values in ((self.pub_left, LEFT_ARM_JOINTS, command[:5]),
-                                   (self.pub_right, RIGHT_ARM_JOINTS, command[5:])):
+        # The one command rule: never less time than the move needs at the configured speed,
+        # from the previous command or the measured pose (core.command_rule).
+        sent = self.pipeline.arms.trajectories(command, self.cfg["command_time_s"] or 1.0 / rate)
+        for pub, names, arm in ((self.pub_left, LEFT_ARM_JOINTS, "left"),
+                                (self.pub_right, RIGHT_ARM_JOINTS, "right")):
+            if sent[arm].refused:
+                continue
             msg = JointTrajectory()
             msg.joint_names = list(names)
-            msg.points = [JointTrajectoryPoint(positions=[float(v) for v in values],
-                                               time_from_start=tfs)]
+            msg.points = [JointTrajectoryPoint(positions=q,
+                                               time_from_start=rospy.Duration.from_sec(t))
+                          for q, t in sent[arm].points]
             pub.publish(msg)
         js = JointState()
         js.header.stamp = stamp
