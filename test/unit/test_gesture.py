@@ -157,17 +157,20 @@ def test_a_single_sample_gives_one_key_after_the_lead_in():
 
 
 def test_bezier_handles_are_thirds_of_the_gaps_and_the_curve_passes_the_keys():
-    t, q = np.array([1.0, 2.0, 2.5, 4.0]), np.array([0.0, 1.0, 0.5, 0.5])
+    t, q = np.array([1.0, 2.0, 2.5, 3.0, 4.0]), np.array([0.0, 0.6, 1.0, 0.5, 0.5])
     m = bezier.slopes(t, q)
-    assert m[0] == m[-1] == 0.0 and m[2] == 0.0   # extremum at 2.0 -> flat? no: at 1.0 -> 0
+    # At rest at both ends and at the peak (2.5) and where it turns flat (3.0); rising at 2.0.
+    assert m[0] == m[-1] == m[2] == m[3] == 0.0 and m[1] > 0
     left, right = bezier.handles(t, m)
     np.testing.assert_allclose(left[:, 0], -np.diff(np.concatenate([[0], t])) / 3)
     np.testing.assert_allclose(right[:-1, 0], np.diff(t) / 3)
     np.testing.assert_allclose(bezier.evaluate(t, q, m, t), q)
     # Monotone between keys: never beyond the two keys' range.
-    dense = np.linspace(1, 4, 1001)
+    dense = np.linspace(1, 4, 3001)
     v = bezier.evaluate(t, q, m, dense)
-    assert v.min() >= -1e-12 and v.max() <= 1 + 1e-12
+    for a, b in zip(range(len(t) - 1), range(1, len(t))):
+        seg = v[(dense >= t[a]) & (dense <= t[b])]
+        assert seg.min() >= min(q[a], q[b]) - 1e-12 and seg.max() <= max(q[a], q[b]) + 1e-12
     # The analytic peak speed matches a fine finite difference.
     fd = np.max(np.abs(np.diff(v) / np.diff(dense)))
     assert np.max(bezier.segment_peak_speeds(t, q, m)) == pytest.approx(fd, rel=1e-2)

@@ -10,7 +10,6 @@ SOURCE: a bag with arm commands (a recording's arm-command bag, `peppertrace off
 trajectory.bag), an offline output folder, or a recording in the library (`wave` = its
 newest recording, `wave/demo_3`). Exit status 0, or 2 with one line naming the problem.
 """
-import json
 import math
 import sys
 from pathlib import Path
