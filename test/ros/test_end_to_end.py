@@ -232,7 +232,13 @@ def test_quick_demo_writes_a_complete_report(tmp_path, robot):
     quality = json.loads((out / "quality.json").read_text())
     assert summary["quality"]["duration_s"] == quality["duration_s"] > 0
     assert 0 < quality["tracked_share"] <= 1
-    assert quality["commands"] == summary["recorded_commands"]
+    # Starting and stopping may cut between the two arms' messages of one command.
+    counts = []
+    for b in summary["recording_bags"]:
+        if "Arm_controller_command" in b:
+            with rosbag.Bag(str(out / b)) as bag:
+                counts.append(bag.get_message_count())
+    assert len(counts) == 2 and min(counts) <= quality["commands"] <= max(counts)
     bags = [out / b for b in summary["recording_bags"]]
     assert bags and all(b.is_file() and b.suffix == ".bag" for b in bags)
     assert (out / "logs").is_dir() and (out / "run.bag").is_file()
