@@ -240,8 +240,10 @@ class BagPlayer(Player):
             arms = list(recording.arm_topics) or list(ARMS)
             for arm in arms:
                 if arm not in self._arm_pubs:
+                    # The rule counts each command's speed from the one before: a command
+                    # dropped from a full queue would make its successor a jump.
                     self._arm_pubs[arm] = rospy.Publisher(self.arm_topics[arm], JointTrajectory,
-                                                          queue_size=10)
+                                                          queue_size=200)
             pubs.update({f"arm:{a}": self._arm_pubs[a] for a in arms})
             pose = {j: float(v) for arm, q in q_now.items() for j, v in zip(ARMS[arm], q)}
             safety = ReplaySafety(self.replay_speed_fraction, self.speed_fraction, pose)
