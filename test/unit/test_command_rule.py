@@ -2,7 +2,7 @@
 import math
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from peppertrace.core.command_rule import CommandRule, RuleChecker, violations
@@ -181,6 +181,9 @@ def stream(draw, finite=False):
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(stream())
+# Found by hypothesis: a corner waypoint halfway from a measured pose outside a limit.
+@example((list(RIGHT_ARM_JOINTS), dict({j: 0.0 for j in ARM_JOINTS}, RElbowRoll=2.0), 0.05,
+          [[([0.0, 0.0, 2.0, 1.0, 0.0], 0.0)]]))
 def test_generated_streams_send_nothing_over_speed_out_of_limits_or_nan(case):
     names, seed, fraction, messages = case
     r = CommandRule(fraction)

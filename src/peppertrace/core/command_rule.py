@@ -214,7 +214,9 @@ class CommandRule:
         crossing = [p for p in self.pairs if _cuts_zone(a, b, p)]
         if not crossing:
             return [b]
-        w = {n: (a[n] + b[n]) / 2 if n in a else b[n] for n in names}
+        # Halfway for the other joints, inside their limits (a measured start may be outside).
+        w = {n: min(max((a[n] + b[n]) / 2, self.limits[n][0]), self.limits[n][1])
+             if n in a else b[n] for n in names}
         for yaw, roll, sign in crossing:
             w[yaw], w[roll] = sign * _Y, sign * _R
         return [w, b]
