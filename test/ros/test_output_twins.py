@@ -49,7 +49,7 @@ class Recorded:
     def filter_names(self):
         return ["mean"]
 
-    def reset(self, rate_hz=None):
+    def reset(self, rate_hz=None, pose=None):
         pass
 
     def process(self, img, stamp, depth=None, scale=None, intrinsics=None, order="bgr"):

@@ -204,16 +204,16 @@ class SkeletalModelNode:
                 item, self._slot = self._slot, None
                 reset, self._pending_reset = self._pending_reset, False
                 new_filter, self._pending_filter = self._pending_filter, None
-            if reset:   # a new demonstration starts from where the arms are
-                self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
-                self.watch.person = None
-            if new_filter:
-                try:
-                    self.pipeline.set_filter(new_filter)
-                    self.log("INFO", f"filter set to {new_filter}")
-                except ValueError as exc:
-                    self.log("ERROR", f"{exc}")
-            try:
+            try:   # nothing here may stop the worker: a reset or a frame that fails is told
+                if reset:   # a new demonstration starts from where the arms are
+                    self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
+                    self.watch.person = None
+                if new_filter:
+                    try:
+                        self.pipeline.set_filter(new_filter)
+                        self.log("INFO", f"filter set to {new_filter}")
+                    except ValueError as exc:
+                        self.log("ERROR", f"{exc}")
                 self._process(*item)
             except Exception as exc:  # one bad frame must never stop the node
                 self.report_once(f"error:{type(exc).__name__}", f"frame failed: {exc!r}")
