@@ -10,7 +10,8 @@ from std_msgs.msg import String
 from peppertrace.core import gesture_formats as fmt
 from peppertrace.core.gesture import lead_in_time
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.gui import gesture_model, model, sample
+from peppertrace.apps import gui_sample as sample
+from peppertrace.gui import gesture_model, model
 
 pytestmark = [pytest.mark.gui, pytest.mark.ros]
 

@@ -1,9 +1,11 @@
-"""The live path's core: the command rule seeded from the measured pose, the filter fallback."""
+"""The live path's core: safety stage and command timing (the one rule) seeded from the measured
+pose, and the filter fallback."""
 import numpy as np
 import pytest
 
 from peppertrace.core.arm_pipeline import ArmPipeline
 from peppertrace.core.command_rule import RuleChecker
+from peppertrace.core.command_timing import CommandTiming
 from peppertrace.core.pepper import (LEFT_ARM_JOINTS, MAX_VELOCITY, REST_POSTURE,
                                      REST_VECTOR, RIGHT_ARM_JOINTS)
 from peppertrace.core.synthetic import human_landmarks
@@ -26,16 +28,19 @@ def test_first_command_after_start_is_limited_against_the_measured_pose():
     reach = 0.5 * MAX_VELOCITY["LShoulderPitch"] / RATE
     assert step.command[0] == pytest.approx(-1.0 + reach)
     # And the published point takes the time that step needs from the measured pose.
+    timing = CommandTiming(0.5, command_time_s=0.01)
+    timing.reset(measured)
+    points = timing.points(step.command, RATE)
+    assert points[-1][1] >= reach / (0.5 * 7.34) - 1e-9
     checker = RuleChecker(0.5, measured)
-    sent = pipe.trajectories(step.command, 0.01)
-    for arm, joints in (("left", LEFT_ARM_JOINTS), ("right", RIGHT_ARM_JOINTS)):
-        res = sent[arm]
-        assert not res.refused and res.points[0][1] >= reach / (0.5 * 7.34) - 1e-9
-        assert checker.check(joints, res.points) == []
+    assert checker.check(LEFT_ARM_JOINTS + RIGHT_ARM_JOINTS, points) == []
+    # Unseeded, the same command would have gone out in the minimum time: a jump.
+    assert CommandTiming(0.5, command_time_s=0.01).points(step.command, RATE)[-1][1] == 0.01
 
 
 def test_unseeded_pipeline_still_streams_and_every_message_keeps_the_rule():
     pipe = ArmPipeline("mean", RATE, speed_fraction=0.5)
+    timing = CommandTiming(0.5)
     checker = RuleChecker(0.5)
     rng = np.random.default_rng(3)
     q = REST_VECTOR.copy()
@@ -44,9 +49,9 @@ def test_unseeded_pipeline_still_streams_and_every_message_keeps_the_rule():
         step = pipe.step(landmarks(q), k / RATE)
         if step.command is None:
             continue
-        sent = pipe.trajectories(step.command, 1.0 / RATE)
-        for arm, joints in (("left", LEFT_ARM_JOINTS), ("right", RIGHT_ARM_JOINTS)):
-            checker.check(joints, sent[arm].points)
+        points = timing.points(step.command, RATE)
+        for sl, joints in ((slice(0, 5), LEFT_ARM_JOINTS), (slice(5, 10), RIGHT_ARM_JOINTS)):
+            checker.check(joints, [(q[sl], t) for q, t in points])
     assert checker.messages > 40 and checker.found == []
 
 

@@ -7,9 +7,9 @@ the wrong frequency), so it is built at the first frame, from ``rate_hz``; a fil
 cannot be built for that rate (a butterworth cutoff over half of it) falls back to ``none``
 and says so once in ``notice``, rather than leaving the stream without commands.
 
-What is sent goes through the one command rule (`trajectories`), seeded with the robot's
-measured pose when a demonstration starts (`seed`), so even the first command after
-START_DEMONSTRATE takes the time its move needs from where the arms really are.
+The safety stage starts from the robot's measured pose when a demonstration starts (`seed`),
+so even the first command after START_DEMONSTRATE moves no faster than allowed from where the
+arms really are; what is sent is then timed by the one command rule (core.command_timing).
 """
 from collections import namedtuple
 
@@ -34,9 +34,18 @@ def report_field(report, name, default=None):
 
 
 class ArmPipeline:
-    """retarget -> filter -> safety for one stream of frames."""
+    """retarget -> filter -> safety for one stream of frames.
 
-    def __init__(self, filter_name="mean", rate_hz=15.0, filter_params=None, speed_fraction=0.5):
+    `retargeter` turns landmarks into the robot's joint vector and keeps its last result
+    (core.retargeting.PepperRetargeter by default: the one class another robot replaces).
+    """
+
+    def __init__(self, filter_name="mean", rate_hz=15.0, filter_params=None, speed_fraction=0.5,
+                 retargeter=None):
+        if retargeter is None:
+            from .retargeting import PepperRetargeter
+            retargeter = PepperRetargeter()
+        self.retargeter = retargeter
         from . import filters
         self._filters = filters
         names = list(filters.filter_names())
@@ -58,7 +67,6 @@ class ArmPipeline:
 
         `pose` ({joint: angle}, e.g. from /joint_states) is where the robot is now.
         """
-        from .command_rule import CommandRule
         from .safety import SafetyStage
         if rate_hz:
             self.rate_hz = float(rate_hz)
@@ -72,27 +80,16 @@ class ArmPipeline:
             self.filter = self._filters.SwitchableFilter("none", self.rate_hz,
                                                          self.filter_params)
         self.safety = SafetyStage(speed_fraction=self.speed_fraction)
-        self.rule = CommandRule(self.speed_fraction, allow_unseeded=True)
-        self._previous = None
+        self.retargeter.reset()
         self.seed(pose)
 
     def seed(self, pose):
-        """Start the safety stage and the command rule from the measured `pose` (or nothing)."""
-        from .pepper import ARM_JOINTS
-        self.rule.seed(pose)
-        if all(j in self.rule.last for j in ARM_JOINTS):
-            self.safety.reset([self.rule.last[j] for j in ARM_JOINTS],
-                              first_dt=1.0 / self.rate_hz)
+        """Start the safety stage from the measured `pose` ({joint: angle}; None: nothing).
 
-    def trajectories(self, command, min_time_s):
-        """{arm: RuleResult} for publishing `command` (10-vector), each arm's single point at
-        least `min_time_s` ahead and as far ahead as its move needs (the one command rule)."""
-        from .pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
-        out = {}
-        for arm, joints, values in (("left", LEFT_ARM_JOINTS, command[:5]),
-                                    ("right", RIGHT_ARM_JOINTS, command[5:])):
-            out[arm] = self.rule.apply(joints, [([float(v) for v in values], min_time_s)])
-        return out
+        Its first step from there is speed-limited over one frame period."""
+        from .pepper import ARM_JOINTS
+        if pose and all(j in pose for j in ARM_JOINTS):
+            self.safety.reset([pose[j] for j in ARM_JOINTS], first_dt=1.0 / self.rate_hz)
 
     def set_filter(self, name):
         """Switch filter; ValueError (listing the valid names) for an unknown one."""
@@ -101,15 +98,13 @@ class ArmPipeline:
 
     def step(self, points, t):
         """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s)."""
-        from .retargeting import landmarks_to_vector
         self.counts["frames"] += 1
         if points is None:
             return StepResult(None, None, None, None)
-        angles = landmarks_to_vector(points, self._previous)
+        angles = self.retargeter.to_vector(points)
         if angles is None:
             return StepResult(None, None, None, None)
         angles = np.asarray(angles, dtype=float)
-        self._previous = angles
         filtered = np.asarray(self.filter(angles, t), dtype=float)
         command, report = self.safety.apply(filtered, t)
         if report_field(report, "clamped"):

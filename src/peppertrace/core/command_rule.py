@@ -36,7 +36,7 @@ SPEED_TOLERANCE = 1e-5
 ANGLE_TOLERANCE = 1e-9
 TIME_TOLERANCE_S = 2e-9
 # The rule plans this much under the limit so that the checker's tolerance is never needed.
-_MARGIN = 1e-6
+_MARGIN = 1e-7
 # Successive points must have increasing times (controllers refuse equal ones).
 MIN_GAP_S = 1e-3
 

@@ -11,7 +11,8 @@ import numpy as np
 
 from peppertrace.core.arm_pipeline import ArmPipeline
 from peppertrace.core.depth import depth_problem, lift_landmarks
-from peppertrace.io.pose import ARM_LANDMARKS, PoseEstimator
+from peppertrace.core.landmarks import REQUIRED_LANDMARKS
+from peppertrace.io.pose import PoseEstimator
 
 FrameResult = namedtuple("FrameResult", "pose points mode step problem")
 FrameResult.__doc__ = """pose: PoseResult or None (nobody); points: (33, 3) or None; mode:
@@ -24,8 +25,10 @@ FrameResult.tracked = property(lambda self: self.step.command is not None)
 class SkeletalPipeline:
     """MediaPipe + lifting + ArmPipeline, configured by a checked skeletal config dict."""
 
-    def __init__(self, cfg, estimator=None, adaptive_threads=False):
+    def __init__(self, cfg, estimator=None, adaptive_threads=False, warn=None):
         self.cfg = cfg
+        # Told once per demonstration when the filter falls back (ArmPipeline.notice).
+        self.warn = warn
         # adaptive_threads (the live node): with inference_threads null, fall back to one
         # thread while the cores are busy (pose.ThreadChooser).
         self.estimator = estimator or PoseEstimator(
@@ -46,11 +49,13 @@ class SkeletalPipeline:
         self.arms = ArmPipeline(self.filter_name, rate_hz, self.cfg["filter_params"],
                                 self.cfg["speed_fraction"])
         self.arms.seed(self.pose)
+        if self.arms.notice and self.warn is not None:
+            self.warn(self.arms.notice)
         return self.arms
 
     def reset(self, rate_hz=None, pose=None):
         """A new stream: the filter is rebuilt for ``rate_hz`` at the next frame, and the
-        safety stage and command rule start from the robot's measured ``pose`` (if known)."""
+        safety stage starts from the robot's measured ``pose`` (if known)."""
         self.rate_hz = rate_hz
         self.pose = pose
         self.arms = None
@@ -97,7 +102,7 @@ class SkeletalPipeline:
                                         depth_scale, self.cfg["depth_window"],
                                         self.cfg["min_depth_m"], self.cfg["max_depth_m"],
                                         self.cfg["min_visibility"])
-                if not np.any(np.isfinite(points[list(ARM_LANDMARKS), 2])):
+                if not np.any(np.isfinite(points[list(REQUIRED_LANDMARKS), 2])):
                     # Only then is the whole-image check worth its time.
                     problem = depth_problem(depth, bgr.shape)
         step = arms.step(points, t)
