@@ -177,7 +177,7 @@ class SkeletalModelNode:
             self._pending_filter = name
 
     def _on_enable(self, req):
-        with self._cond:
+        with self._camera_lock, self._cond:   # atomic with the worker's check and publish
             changed = self._enabled != bool(req.data)
             self._enabled = bool(req.data)
             self._slot = None
@@ -238,8 +238,8 @@ class SkeletalModelNode:
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
     def _stale(self, arrived):
-        """core.camera_session.CameraWatch.stale, counted. Call with _camera_lock held."""
-        if not self.watch.stale(arrived, time.monotonic()):
+        """CameraWatch.stale, counted; also a frame done after a disable. Hold _camera_lock."""
+        if self._enabled and not self.watch.stale(arrived, time.monotonic()):
             return False
         self.stats["stale"] += 1
         return True
