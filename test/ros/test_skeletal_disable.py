@@ -1,0 +1,72 @@
+"""No arm command from a frame that finishes after the skeletal model was disabled.
+
+A slow inference (a loaded machine: a second or more per frame) used to publish its command
+after STOP_DEMONSTRATE, into the replay's lead-in that the statechart started next: two
+sources commanding the arms. The node is its real class on a real master; the pipeline is
+the twins test's stand-in (each frame's real arm-pipeline result), held inside `process`
+until the disable has been answered.
+"""
+import threading
+import time
+
+import pytest
+
+from test_output_twins import BASE, Recorded, _config, _wait, frames
+
+pytestmark = pytest.mark.ros
+
+
+class Held(Recorded):
+    """Recorded, but `process` waits for `release` (a slow inference)."""
+
+    def __init__(self, results):
+        super().__init__(results)
+        self.entered = threading.Event()
+        self.release = threading.Event()
+
+    def process(self, *args, **kwargs):
+        self.entered.set()
+        self.release.wait(20)
+        return super().process(*args, **kwargs)
+
+
+def test_frame_finished_after_disable_sends_nothing(rospy_node):
+    from sensor_msgs.msg import Image
+    from std_srvs.srv import SetBool
+    from trajectory_msgs.msg import JointTrajectory
+
+    from peppertrace.ros.skeletal_model import SkeletalModelNode
+    rospy = rospy_node
+    cfg = _config()
+    cfg["enable_service"] = "/held/enable"
+    results = [(t, step) for t, step in frames() if step.command is not None][:3]
+    got = []
+    sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
+                           queue_size=100)
+    pipeline = Held(results)
+    node = SkeletalModelNode(cfg, pipeline=pipeline)
+    color = rospy.Publisher(cfg["color_image_topic"], Image, queue_size=10)
+    depth = rospy.Publisher(cfg["depth_image_topic"], Image, queue_size=10)
+    try:
+        _wait(lambda: color.get_num_connections() and depth.get_num_connections()
+              and sub.get_num_connections(), "the node's connections")
+        t, _ = results[0]
+        c = Image(height=4, width=4, encoding="bgr8", step=12, data=bytes(48))
+        d = Image(height=4, width=4, encoding="16UC1", step=8, data=bytes(32))
+        c.header.stamp = d.header.stamp = rospy.Time.from_sec(BASE + t)
+        depth.publish(d)
+        color.publish(c)
+        assert pipeline.entered.wait(20), "the frame never reached the pipeline"
+        rospy.wait_for_service(cfg["enable_service"], 10)
+        assert rospy.ServiceProxy(cfg["enable_service"], SetBool)(False).success
+        pipeline.release.set()
+        _wait(lambda: node.stats["stale"] >= 1 or got, "the late frame's outcome")
+        time.sleep(0.5)
+        assert got == [], f"{len(got)} arm command(s) after the disable"
+        assert node.stats["stale"] == 1
+    finally:
+        pipeline.release.set()
+        node.shutdown()
+        for s in (sub, color, depth, node.sub_info, node.sub_cmd, node.sub_color,
+                  node.sub_depth):
+            s.unregister()
