@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from peppertrace.core import topics
 from peppertrace.core.replay_safety import ARMS
 
 
@@ -57,7 +58,7 @@ def joint_states_to_arm_trajectories(samples):
 TRAJECTORY = "trajectory_msgs/JointTrajectory"
 
 
-def topic_plan(types, arm_topics, command_topics=(), never=(), joint_states="/joint_states",
+def topic_plan(types, arm_topics, command_topics=(), never=(), joint_states=topics.JOINT_STATES,
                drive_arms=True):
     """What a replay does with each topic of a bag: {topic: (action, detail)}.
 
