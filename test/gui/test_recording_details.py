@@ -1,4 +1,4 @@
-"""The demo library's details panel: quality figures and EXPORT, run as the real `peppertrace`
+"""The Recordings box's details panel: quality figures and EXPORT, run as the real `peppertrace`
 commands on real bags, in the real window on a real master."""
 import json
 from pathlib import Path

@@ -12,10 +12,19 @@ from peppertrace.core.interfaces import InterfaceError
 from peppertrace.core.pepper import COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW
 from peppertrace.core.replay import joint_states_to_arm_trajectories, replay_source, topic_plan
 from peppertrace.core.replay_safety import ReplaySafety
+from peppertrace.core.trajectory import minimum_jerk
 
 VMAX_L = np.array([MAX_VELOCITY[j] for j in LEFT_ARM_JOINTS])
 LO_L = np.array([JOINT_LIMITS[j][0] for j in LEFT_ARM_JOINTS])
 HI_L = np.array([JOINT_LIMITS[j][1] for j in LEFT_ARM_JOINTS])
+
+
+def test_min_jerk_ends_and_middle():
+    q0, q1 = np.zeros(2), np.array([1.0, -2.0])
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 0.0), q0)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 2.0), q1)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 1.0), (q0 + q1) / 2)
+    assert np.allclose(minimum_jerk(q0, q1, 2.0, 5.0), q1)
 
 
 def test_joint_states_become_one_trajectory_per_arm():

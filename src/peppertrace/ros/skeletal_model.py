@@ -18,7 +18,6 @@ service (the statechart's Demonstrating state calls it), or from start with
 import json
 import threading
 import time
-from pathlib import Path
 
 import cv2
 import rospy
@@ -34,7 +33,6 @@ from .images import ImageProblem, bgr_message, color_pixels, depth_pixels
 from .messages import ArmCommandMessages
 
 COMPONENT = "Skeletal Model"
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "config" / "skeletal_model.yaml"
 
 
 def parse_filter_command(text):
@@ -177,7 +175,7 @@ class SkeletalModelNode:
             self._pending_filter = name
 
     def _on_enable(self, req):
-        with self._cond:
+        with self._camera_lock, self._cond:   # atomic with the worker's check and publish
             changed = self._enabled != bool(req.data)
             self._enabled = bool(req.data)
             self._slot = None
@@ -238,8 +236,8 @@ class SkeletalModelNode:
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
     def _stale(self, arrived):
-        """core.camera_session.CameraWatch.stale, counted. Call with _camera_lock held."""
-        if not self.watch.stale(arrived, time.monotonic()):
+        """CameraWatch.stale, counted; also a frame done after a disable. Hold _camera_lock."""
+        if self._enabled and not self.watch.stale(arrived, time.monotonic()):
             return False
         self.stats["stale"] += 1
         return True

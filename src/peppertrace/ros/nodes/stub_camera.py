@@ -12,51 +12,44 @@ import sys
 import cv2
 import numpy as np
 import rospy
-from cv_bridge import CvBridge
-from sensor_msgs.msg import CameraInfo, Image
 
+from peppertrace.core import camera_config
+from peppertrace.core.config import ConfigError
 from peppertrace.core.depth import Intrinsics
-from peppertrace.ros.video_driver import camera_info_msg
+from peppertrace.ros import params
+from peppertrace.ros.camera_publisher import CameraPublisher
 
-DEFAULT_IMAGE = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg"
-
-
-def camera_info(width, height, stamp, frame_id):
-    # A plausible RealSense-like focal length for any resolution: 0.7 x width.
-    f = 0.7 * width
-    return camera_info_msg(Intrinsics(f, f, width / 2, height / 2), width, height, stamp,
-                           frame_id)
+SCHEMA = camera_config.STUB_CAMERA
 
 
 def main():
     rospy.init_node("stub_camera")
-    path = rospy.get_param("~image", DEFAULT_IMAGE)
-    depth_m = float(rospy.get_param("~depth_m", 2.5))
-    count = int(rospy.get_param("~count", 5))
-    period = float(rospy.get_param("~period", 1.0))
-    color_topic = rospy.get_param("~color_topic", "/camera/color/image_raw")
-    depth_topic = rospy.get_param("~depth_topic", "/camera/aligned_depth_to_color/image_raw")
-    info_topic = rospy.get_param("~info_topic", "/camera/color/camera_info")
+    try:
+        _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
+                                  overrides=params.ALL_PRIVATE, apply=lambda _cfg, given, source:
+                                  camera_config.params(SCHEMA, given, f"stub camera: {source}"))
+    except ConfigError as exc:
+        rospy.logfatal(str(exc))
+        return 1
+    path, depth_m, count, period = p["image"], p["depth_m"], p["count"], p["period"]
     bgr = cv2.imread(path)
     if bgr is None:
         rospy.logfatal(f"stub camera: cannot read image {path!r}: give an existing photo as "
-                       f"~image (opencv-doc installs {DEFAULT_IMAGE})")
+                       f"~image (opencv-doc installs {camera_config.DEFAULT_PHOTO})")
         return 1
     h, w = bgr.shape[:2]
     depth = np.full((h, w), int(round(depth_m * 1000)), np.uint16)
-    bridge = CvBridge()
-    pub_c = rospy.Publisher(color_topic, Image, queue_size=2)
-    pub_d = rospy.Publisher(depth_topic, Image, queue_size=2)
-    pub_i = rospy.Publisher(info_topic, CameraInfo, queue_size=2, latch=True)
-    deadline = rospy.get_time() + float(rospy.get_param("~wait_s", 60.0))
-    while not rospy.is_shutdown() and (pub_c.get_num_connections() == 0
-                                       or pub_d.get_num_connections() == 0):
-        if rospy.get_time() > deadline:
-            rospy.logerr("stub camera: nobody subscribed to the image topics; giving up")
-            return 1
-        rospy.sleep(0.1)
+    # A plausible RealSense-like focal length for any resolution: 0.7 x width.
+    intr = Intrinsics(0.7 * w, 0.7 * w, w / 2, h / 2)
+    camera = CameraPublisher(p["color_topic"], p["depth_topic"], p["info_topic"],
+                             latch_info=True)
+    wait_s = p["wait_s"]
+    deadline = rospy.get_time() + wait_s
+    if not camera.wait_for_subscribers(wait_s, depth_too=True):
+        rospy.logerr("stub camera: nobody subscribed to the image topics; giving up")
+        return 1
     rospy.sleep(0.3)  # let the subscriber finish connecting both topics
-    if rospy.get_param("~wait_for_go", False):
+    if p["wait_for_go"]:
         # A test first connects to the skeletal model's outputs, then sets ~go.
         while not rospy.is_shutdown() and not rospy.get_param("~go", False):
             if rospy.get_time() > deadline:
@@ -66,15 +59,7 @@ def main():
     for i in range(count):
         if rospy.is_shutdown():
             break
-        stamp = rospy.Time.now()
-        cmsg = bridge.cv2_to_imgmsg(bgr, "bgr8")
-        dmsg = bridge.cv2_to_imgmsg(depth, "16UC1")
-        for m in (cmsg, dmsg):
-            m.header.stamp = stamp
-            m.header.frame_id = "camera_color_optical_frame"
-        pub_i.publish(camera_info(w, h, stamp, "camera_color_optical_frame"))
-        pub_c.publish(cmsg)
-        pub_d.publish(dmsg)
+        camera.publish(bgr, depth, intr)
         rospy.loginfo(f"stub camera: published image pair {i + 1}/{count} ({w}x{h}, "
                       f"depth plane {depth_m} m)")
         rospy.sleep(period)
