@@ -5,7 +5,12 @@ from nodes/ so that roslaunch can start it (launch/pepper_naoqi_sim.launch).
 """
 import sys
 
-from peppertrace.io.naoqi_face import main
+from peppertrace.io import naoqi_face
+
+
+def main(argv=None):
+    return naoqi_face.main(argv)
+
 
 if __name__ == "__main__":
     sys.exit(main())
