@@ -57,6 +57,8 @@ SCHEMA = {
     # --- this implementation
     "camera_info_topic": (str, topics.CAMERA_INFO,
                           "colour CameraInfo; its K wins over camera_intrinsics", ros_name),
+    "joint_states_topic": (str, topics.JOINT_STATES, "the robot's measured joints: the safety "
+                           "stage starts from them when demonstrating starts", ros_name),
     "joint_angles_topic": (str, topics.JOINT_ANGLES,
                            "the ten commanded angles as sensor_msgs/JointState", ros_name),
     "events_topic": (str, topics.SKELETAL_EVENTS,

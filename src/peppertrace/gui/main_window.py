@@ -60,6 +60,9 @@ class MainWindow(QMainWindow):
         self.library.command.connect(self.send)
         self.library.problem.connect(self.log_local)
         self.library.selection_changed.connect(self.apply_state)
+        self.library.selection_changed.connect(
+            lambda: self.details.set_entry(self.library.selected()))
+        self.details.problem.connect(self.log_local)
         self.apply_state()
         self.timer = QTimer(self)
         self.timer.setTimerType(Qt.PreciseTimer)
@@ -280,4 +283,5 @@ class MainWindow(QMainWindow):
             return
         self._closed = True
         self.timer.stop()
+        self.details.close_processes()
         self.bridge.close()
