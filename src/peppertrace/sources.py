@@ -7,7 +7,10 @@ the file knows them, and ``t``: seconds since the first frame.
 
 - RealSense recordings (``.bag``; librealsense 2.56+ also writes ``.db3``) play through
   pyrealsense2 without a camera, not in real time (every frame is read, the caller paces),
-  with depth aligned to colour by ``rs.align``.
+  with depth aligned to colour by ``rs.align``. ROS 1 ``.bag`` files go to ``bag_opener``
+  when one is given: peppertrace.ros.realsense_bag.open_recording passes the one that looks
+  at the bag with rosbag first (pyrealsense2 crashes on some bags) and reads it with rosbag
+  where pyrealsense2 cannot; the offline command and the video driver open inputs that way.
 - ``.mp4/.avi/.mov/.mkv`` and folders of ``.png/.jpg`` have no depth: callers use MediaPipe's
   world landmarks ("world" mode).
 """
@@ -30,8 +33,11 @@ class SourceError(Exception):
     """A source that cannot be played; the message says why and what to do."""
 
 
-def open_source(path, fps=None, max_frames=None):
-    """Open a recording, video, image folder or single image; raises SourceError."""
+def open_source(path, fps=None, max_frames=None, bag_opener=None):
+    """Open a recording, video, image folder or single image; raises SourceError.
+
+    ``bag_opener(path, max_frames)``: what opens a ROS 1 ``.bag`` (default: pyrealsense2).
+    """
     p = Path(path)
     if not p.exists():
         raise SourceError(f"{path}: no such file or folder: check the path (a RealSense .bag, "
@@ -41,6 +47,8 @@ def open_source(path, fps=None, max_frames=None):
     ext = p.suffix.lower()
     if not os.access(p, os.R_OK):
         raise SourceError(f"{path}: not readable: check its permissions")
+    if ext == ".bag" and bag_opener is not None:
+        return bag_opener(p, max_frames)
     if ext in REALSENSE_EXTENSIONS:
         return RealSenseSource(p, max_frames)
     if ext in VIDEO_EXTENSIONS:
@@ -185,7 +193,7 @@ class RealSenseSource(_Source):
             self.align = rs.align(rs.stream.color)
 
     def describe(self):
-        text = super().describe()
+        text = super().describe() + f", read by pyrealsense2 {self.rs.__version__}"
         if not self.has_depth:
             text += " (no depth stream in this recording: using MediaPipe world landmarks)"
         return text
