@@ -13,6 +13,8 @@
   <arg name="video" default=""/>
   <arg name="video_fps" default="0"/>
   <arg name="video_loop" default="false"/>
+  <arg name="video_color_topic" default=""/>   <!-- plain ROS 1 bags: colour Image topic -->
+  <arg name="video_depth_topic" default=""/>   <!-- and its aligned depth topic -->
   <arg name="gui" default="true"/>
   <arg name="data_dir" default=""/>
   <arg name="demo_name" default=""/>
@@ -21,6 +23,8 @@
     <arg name="video" value="$(arg video)"/>
     <arg name="video_fps" value="$(arg video_fps)"/>
     <arg name="video_loop" value="$(arg video_loop)"/>
+    <arg name="video_color_topic" value="$(arg video_color_topic)"/>
+    <arg name="video_depth_topic" value="$(arg video_depth_topic)"/>
     <arg name="align_depth" value="$(arg align_depth)"/>
     <arg name="color_fps" value="$(arg color_fps)"/>
     <arg name="color_width" value="$(arg color_width)"/>

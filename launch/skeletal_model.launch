@@ -25,6 +25,9 @@
   <arg name="video_loop" default="false"/>
   <arg name="video_max_frames" default="0"/>   <!-- 0: every frame -->
   <arg name="video_width" default="0"/>   <!-- 0: as recorded; else scaled to this width -->
+  <!-- A plain ROS 1 bag (not a RealSense recording): its colour and aligned depth Image topics. -->
+  <arg name="video_color_topic" default=""/>
+  <arg name="video_depth_topic" default=""/>
 
   <node name="skeletal_model" pkg="peppertrace" type="skeletal_model" required="true"
         output="screen">
@@ -49,6 +52,8 @@
       <param name="loop" value="$(arg video_loop)"/>
       <param name="max_frames" value="$(arg video_max_frames)"/>
       <param name="width" value="$(arg video_width)"/>
+      <param name="bag_color_topic" value="$(arg video_color_topic)"/>
+      <param name="bag_depth_topic" value="$(arg video_depth_topic)"/>
     </node>
     <!-- realsense2_camera where it is installed, else our pyrealsense2 node (same topics). -->
     <node if="$(eval video == '')" name="camera" pkg="peppertrace" type="realsense_camera"

@@ -11,7 +11,11 @@ or an image folder, frame by frame (none dropped), and writes into DIR:
 - angles.png: the ten joints over time against Pepper's limits (shaded), untracked gaps
   left blank;
 - summary.json: frames, tracked_frames, fps (processing speed), mode (depth or world),
-  clamped, speed_limited and refused counts, and what ran.
+  clamped, speed_limited and refused counts, what ran, and ``reader``: how the input was read
+  (e.g. an old RealSense .bag "read by pyrealsense2" or "read with rosbag (why)").
+
+A plain ROS 1 bag (not a RealSense recording) plays when ``--color-topic`` and
+``--depth-topic`` name its colour and aligned depth sensor_msgs/Image topics.
 
 Exit status: 0 on success (also when nobody is in the video: a warning, all-untracked
 output), 2 for a missing or unreadable input or a bad configuration.
@@ -42,8 +46,8 @@ def add_parser(subparsers):
         "offline", help="turn a recording or video into Pepper arm angles, without ROS",
         description=__doc__.split("\n\n")[0] + " Writes angles.csv, trajectory.bag, angles.png "
                     "and summary.json into --out.")
-    p.add_argument("input", help="RealSense .bag/.db3, a video (.mp4 .avi .mov ...) or a folder "
-                                 "of images")
+    p.add_argument("input", help="RealSense .bag/.db3, a video (.mp4 .avi .mov ...), a folder "
+                                 "of images, or a ROS 1 .bag with --color-topic/--depth-topic")
     p.add_argument("--out", required=True, help="output folder (created if missing)")
     p.add_argument("--filter", help="filter on the angles (default: the config's)")
     p.add_argument("--model", choices=skeletal_config.MODELS,
@@ -52,6 +56,10 @@ def add_parser(subparsers):
                    help="skeletal model configuration (default: %(default)s)")
     p.add_argument("--max-frames", type=int, help="stop after this many frames")
     p.add_argument("--fps", type=float, help="frame rate of an image folder (default 15)")
+    p.add_argument("--color-topic", help="a plain ROS 1 bag's colour sensor_msgs/Image topic "
+                                         "(not needed for RealSense recordings)")
+    p.add_argument("--depth-topic", help="its depth topic, aligned to colour (16UC1 mm or "
+                                         "32FC1 m)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
     return p
@@ -62,7 +70,8 @@ def run(args):
     try:
         summary = process(args.input, args.out, filter_name=args.filter, model=args.model,
                           config=args.config, max_frames=args.max_frames, fps=args.fps,
-                          progress=not args.quiet)
+                          progress=not args.quiet, color_topic=args.color_topic,
+                          depth_topic=args.depth_topic)
     except (OfflineError, ConfigError) as exc:
         print(f"peppertrace offline: error: {exc}", file=sys.stderr)
         return 2
@@ -99,18 +108,21 @@ class _Progress:
 
 
 def process(input_path, out_dir, filter_name=None, model=None, config=None, max_frames=None,
-            fps=None, progress=False):
+            fps=None, progress=False, color_topic=None, depth_topic=None):
     """Run the pipeline over ``input_path`` and write the outputs; returns the summary."""
+    from .ros.realsense_bag import open_recording
     from .skeletal import SkeletalPipeline
-    from .sources import SourceError, open_source
+    from .sources import SourceError
 
     cfg = skeletal_config.load(config or DEFAULT_CONFIG)
     overrides = {k: v for k, v in (("filter", filter_name), ("model", model)) if v}
     cfg = check_config({**cfg, **overrides}, skeletal_config.SCHEMA, source="command line")
     try:
-        source = open_source(input_path, fps=fps, max_frames=max_frames)
+        source = open_recording(input_path, fps=fps, max_frames=max_frames,
+                                color_topic=color_topic, depth_topic=depth_topic)
     except SourceError as exc:
         raise OfflineError(str(exc)) from exc
+    print(f"peppertrace offline: reading {source.describe()}", file=sys.stderr)
     out = Path(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -158,6 +170,7 @@ def process(input_path, out_dir, filter_name=None, model=None, config=None, max_
     counts = pipeline.counts
     summary = {
         "input": str(input_path), "source": source.kind, "source_fps": source.fps,
+        "reader": source.describe(),
         "frames": len(rows), "tracked_frames": sum(c is not None for _, c in rows),
         "fps": len(rows) / elapsed if elapsed > 0 else None, "mode": mode,
         "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],

@@ -86,7 +86,7 @@ def test_nobody_gives_untracked_output_and_warning(tmp_path, capsys):
 @pytest.mark.parametrize("make, words", [
     (lambda p: p / "missing.mp4", "no such file"),
     (lambda p: (p / "broken.mp4").write_bytes(b"not a video") and p / "broken.mp4", "cannot decode"),
-    (lambda p: (p / "broken.bag").write_bytes(b"xx") and p / "broken.bag", "not a readable RealSense"),
+    (lambda p: (p / "broken.bag").write_bytes(b"xx") and p / "broken.bag", "not a readable ROS 1 bag"),
 ])
 def test_bad_input_fails_clearly(tmp_path, capsys, make, words):
     assert run(make(tmp_path), "--out", tmp_path / "out") == 2

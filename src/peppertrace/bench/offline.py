@@ -1,4 +1,6 @@
-"""Offline conversion speed: `peppertrace offline` on the sample video of a real person."""
+"""Offline conversion speed: `peppertrace offline` on the sample video of a real person, and
+on an old RealSense ROS 1 .bag made from it (its frames plus a made depth plane: no RGB-D
+recording of a person exists in any package), read by pyrealsense2 and by rosbag."""
 import json
 import tempfile
 import time
@@ -7,19 +9,25 @@ from pathlib import Path
 from peppertrace.paths import SOURCE_ROOT
 
 VIDEO = SOURCE_ROOT / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
+BAG_FRAMES = 60
 
 
-def bench_offline(video=VIDEO):
+def _convert(path, *extra):
     from peppertrace.cli import build_parser
 
-    if not Path(video).exists():
-        return [("offline: sample video", "missing: run make setup", "", None)]
     with tempfile.TemporaryDirectory() as out:
-        args = build_parser().parse_args(["offline", str(video), "--out", out, "--quiet"])
+        args = build_parser().parse_args(["offline", str(path), "--out", out, "--quiet", *extra])
         start = time.monotonic()
         code = args.func(args)
         wall = time.monotonic() - start
-        summary = json.loads((Path(out) / "summary.json").read_text())
+        summary = json.loads((Path(out) / "summary.json").read_text()) if code == 0 else None
+    return code, wall, summary
+
+
+def bench_offline(video=VIDEO):
+    if not Path(video).exists():
+        return [("offline: sample video", "missing: run make setup", "", None)]
+    code, wall, summary = _convert(video)
     if code != 0:
         return [("offline: conversion", f"failed with exit code {code}", "", None)]
     frames = summary["frames"]
@@ -34,3 +42,38 @@ def bench_offline(video=VIDEO):
         ("offline: speed / video's own rate", (frames / wall) / video_fps, "x real time", None),
         ("offline: tracked share", summary["tracked_frames"] / max(frames, 1), "", ">= 0.9"),
     ]
+
+
+def bench_offline_realsense_bag(video=VIDEO):
+    """The same command on a RealSense .bag (depth mode): pyrealsense2 vs rosbag reading."""
+    if not Path(video).exists():
+        return [("offline .bag: sample video", "missing: run make setup", "", None)]
+    import cv2
+    import numpy as np
+    from peppertrace.ros.realsense_bag_writer import write_realsense_bag
+
+    cap = cv2.VideoCapture(str(video))
+    frames = [cv2.resize(cap.read()[1], (540, 960)) for _ in range(BAG_FRAMES)]
+    cap.release()
+    # Depth in the depth camera's own image (smaller, other intrinsics), as a D400 records it.
+    depth = np.full((480, 270), 2500, np.uint16)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        walls = {}
+        for compression, reader in (("lz4", "pyrealsense2"), ("bz2", "rosbag")):
+            bag = Path(tmp) / f"recording_{compression}.bag"
+            write_realsense_bag(bag, frames, [depth] * len(frames), fps=30,
+                                depth_intrinsics=(270 * 0.7, 270 * 0.7, 135, 240),
+                                compression=compression)
+            code, wall, summary = _convert(bag)
+            if code != 0 or reader not in summary["reader"]:
+                rows.append((f"offline .bag ({reader})", f"failed (exit {code}, "
+                             f"{summary and summary['reader']})", "", None))
+                continue
+            walls[reader] = wall
+            rows.append((f"offline .bag: conversion speed, {reader} ({summary['mode']} mode)",
+                         summary["frames"] / wall, "fps", None))
+        if len(walls) == 2:
+            rows.append(("offline .bag: rosbag reader time / pyrealsense2's",
+                         walls["rosbag"] / walls["pyrealsense2"], "x", None))
+    return rows

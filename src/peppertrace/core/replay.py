@@ -30,6 +30,7 @@ class Recording:
     name: str = ""
     arm_topics: dict = field(default_factory=dict)   # arm -> recorded command topic
     from_joint_states: bool = False                  # arms driven from recorded /joint_states
+    camera_recording: bool = False                   # a RealSense .bag: frames on camera topics
 
     @property
     def path(self):

@@ -169,9 +169,11 @@ class MainWindow(QMainWindow):
         grid = QGridLayout(replay)
         self.path_edit = QLineEdit()
         self.path_edit.setPlaceholderText(".bag path or demo name")
-        self.path_edit.setToolTip("A recording to replay: a .bag path or a demo's name")
+        self.path_edit.setToolTip("A recording to replay: a .bag path or a demo's name. A "
+                                  "RealSense camera recording (.bag) plays as the camera")
         self.browse_button = self._button("BROWSE", "browse",
-                                          f"Choose a .bag file in {c['data_dir']}")
+                                          f"Choose a .bag file in {c['data_dir']}: a "
+                                          f"demonstration or a RealSense camera recording")
         self.browse_button.clicked.connect(self.browse)
         self.start_replay_button = self._button("START", "start_replay",
                                                 "Replay the recording on the robot",

@@ -4,6 +4,9 @@ Read with the rosbag API and published with rospy in a thread (not `rosbag play`
 arm commands must be checked, preceded by a lead-in from the arms' current pose, and
 stoppable between any two samples. A recording of /joint_states only is turned into one
 command stream per arm. /joint_states itself is never republished: the robot owns it.
+A RealSense camera recording (an old ROS 1 .bag, e.g. chosen with the GUI's BROWSE) is played
+as the camera: colour, aligned depth and CameraInfo on the camera topics, at the recorded
+pace, so the skeletal model imitates it as it would the live camera.
 """
 import heapq
 import threading
@@ -20,6 +23,7 @@ from peppertrace.core.interfaces import InterfaceError, Player
 from peppertrace.core.record_topics import topic_roles
 from peppertrace.core.replay import ARMS, Recording, arm_vectors, lead_in_for_arms, sanitise
 from peppertrace.ros.bag_info import bag_summary
+from peppertrace.ros.realsense_bag import is_realsense_recording
 
 COMPONENT = "Player"
 
@@ -133,6 +137,10 @@ class BagPlayer(Player):
                 ends.append(info["end"])
         if not starts:
             raise InterfaceError(f"{name} holds no messages: choose another recording")
+        if len(paths) == 1 and is_realsense_recording(topics):
+            return Recording(paths=[str(paths[0])], topics=sorted(topics), commands_arms=False,
+                             duration=max(ends) - min(starts), name=name,
+                             camera_recording=True)
         arm_topics = {a: t for a, t in self.arm_topics.items() if t in topics}
         from_joint_states = not arm_topics and self.joint_states_topic in topics
         return Recording(paths=[str(p) for p in paths], topics=sorted(topics),
@@ -175,8 +183,11 @@ class BagPlayer(Player):
     def _run(self, recording, drive_arms, q_now):
         bags = []
         try:
-            bags = [rosbag.Bag(p) for p in recording.paths]
-            finished = self._play(recording, bags, drive_arms, q_now)
+            if recording.camera_recording:
+                finished = self._play_camera(recording)
+            else:
+                bags = [rosbag.Bag(p) for p in recording.paths]
+                finished = self._play(recording, bags, drive_arms, q_now)
         except Exception as e:  # noqa: BLE001 -- the user must hear why, the node goes on
             self.display("ERROR", COMPONENT, f"replay of {recording.name} stopped: {e}: check "
                          "the bag with `rosbag info`")
@@ -245,6 +256,19 @@ class BagPlayer(Player):
             elif topic in pubs:
                 pubs[topic].publish(msg)
         return True
+
+    def _play_camera(self, recording):
+        from peppertrace.ros.realsense_bag import open_recording
+        from peppertrace.ros.video_driver import CameraFramePublisher, play
+        with open_recording(recording.paths[0]) as source:
+            camera = CameraFramePublisher(self.roles["color"], self.roles["depth"],
+                                          self.roles["color_info"])
+            self.display("INFO", COMPONENT, f"playing the camera recording {source.describe()} "
+                         f"on {self.roles['color']}")
+            self._wait_for_subscribers(camera.publishers)
+            n = play(source, camera.publish, stop=self._stop.is_set)
+        self.display("INFO", COMPONENT, f"camera recording {recording.name}: {n} frames played")
+        return not self._stop.is_set()
 
     def _wait_for_subscribers(self, pubs):
         """Give subscribers that exist now the time to connect (as `rosbag play` waits)."""

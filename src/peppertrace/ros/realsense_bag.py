@@ -63,6 +63,13 @@ def open_recording(path, fps=None, max_frames=None, color_topic=None, depth_topi
     return open_source(path, fps=fps, max_frames=max_frames, bag_opener=opener)
 
 
+def is_realsense_recording(topic_names):
+    """Whether a bag with these topics is a RealSense recording (version and a colour stream)."""
+    names = set(topic_names)
+    return L.FILE_VERSION_TOPIC in names and any(
+        (m := L.IMAGE_TOPIC.match(t)) and m.group(3) == "Color" for t in names)
+
+
 def _open_index(path):
     import rosbag
     try:

@@ -76,7 +76,8 @@ def tf_topic(sensor, stream, index=0, group=0):
 
 
 def option_topic(sensor, name, part="value"):
-    return f"{DEVICE}/sensor_{sensor}/option/{name.replace(' ', '_')}/{part}"
+    """``name`` as written: "Depth_Units" (librealsense 2.25+) or "Depth Units" (older)."""
+    return f"{DEVICE}/sensor_{sensor}/option/{name}/{part}"
 
 
 def message_classes():

@@ -22,13 +22,17 @@ DEPTH_SENSOR, COLOR_SENSOR = 0, 1
 def write_realsense_bag(path, frames, depths, fps=30, color_intrinsics=None,
                         depth_intrinsics=None, depth_scale=0.001, depth_to_color=None,
                         start_stamp=1.7e9, depth_units_name="Depth_Units", color_encoding="rgb8",
-                        compression="none"):
+                        compression="none", frame_depth_units=True):
     """Record BGR uint8 ``frames`` and uint16 ``depths`` (units of ``depth_scale`` m).
 
     Intrinsics are (fx, fy, cx, cy) for each stream's own size (default fx = fy = 0.7 x width,
     centred); depth may have another size than colour. ``depth_to_color``: (R 3x3, t metres),
     the depth camera's points in the colour camera's frame, default identity.
-    ``start_stamp``: the first frame's camera timestamp (s). Returns the frames written.
+    ``start_stamp``: the first frame's camera timestamp (s). ``depth_units_name``: "Depth Units"
+    writes the option topic as librealsense before 2.25 did; ``frame_depth_units=False`` writes
+    plain sensor_msgs/Image frames as before 2.45 (no "version" header, no appended units);
+    ``compression``: rosbag's "none", "lz4" or "bz2" (what ``rosbag compress`` makes).
+    Returns the frames written.
     """
     StreamInfo, KeyValue = L.message_classes()
     ch, cw = frames[0].shape[:2]
@@ -67,10 +71,10 @@ def write_realsense_bag(path, frames, depths, fps=30, color_intrinsics=None,
             stamp = start_stamp + i / fps
             if len(depths):
                 _write_image(bag, DEPTH_SENSOR, "Depth", depths[i], "mono16", i, stamp, t,
-                             depth_scale, KeyValue)
+                             depth_scale if frame_depth_units else None, KeyValue)
             rgb = img[..., ::-1] if color_encoding == "rgb8" else img
-            _write_image(bag, COLOR_SENSOR, "Color", rgb, color_encoding, i, stamp, t, 0.0,
-                         KeyValue)
+            _write_image(bag, COLOR_SENSOR, "Color", rgb, color_encoding, i, stamp, t,
+                         0.0 if frame_depth_units else None, KeyValue)
             n += 1
     finally:
         bag.close()
@@ -95,8 +99,12 @@ def _write_image(bag, sensor, stream, pixels, encoding, seq, stamp, t, depth_uni
     msg.header.seq = seq
     msg.header.stamp = Time.from_sec(stamp)
     msg.data = data.astype("<u2" if data.dtype == np.uint16 else np.uint8).tobytes()
-    bag.write(L.image_topic(sensor, stream),
-              (L.IMAGE_TYPE, L.image_bytes(msg, depth_units), Image._md5sum, Image), t, raw=True)
+    if depth_units is None:
+        bag.write(L.image_topic(sensor, stream), msg, t)
+    else:
+        bag.write(L.image_topic(sensor, stream),
+                  (L.IMAGE_TYPE, L.image_bytes(msg, depth_units), Image._md5sum, Image), t,
+                  raw=True)
     for key, value in (("system_time", f"{stamp * 1000:.6f}"), ("timestamp_domain", "System Time"),
                        ("Frame Counter", str(seq)), ("Frame Timestamp", str(int(stamp * 1e6)))):
         bag.write(L.metadata_topic(sensor, stream), KeyValue(key=key, value=value), t)

@@ -8,7 +8,10 @@ stamped with the time they are published, like a live camera's.
 Parameters: ~path (required), ~fps (0: the recorded rate; image folders 15), ~loop (false),
 ~max_frames (0: all), ~width (0: as recorded; else frames are scaled to this width, keeping
 the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherwise),
-~color_topic, ~depth_topic, ~info_topic, ~frame_id.
+~color_topic, ~depth_topic, ~info_topic, ~frame_id (what it publishes on), ~bag_color_topic and
+~bag_depth_topic (a plain ROS 1 bag's colour and aligned depth Image topics; a RealSense .bag
+needs neither). Old RealSense .bag files play through pyrealsense2 or rosbag, whichever can
+read them (peppertrace.ros.realsense_bag); the log says which.
 """
 import sys
 import time
@@ -19,7 +22,8 @@ from cv_bridge import CvBridge
 from sensor_msgs.msg import CameraInfo, Image
 
 from ..core.depth import scale_intrinsics
-from ..sources import SourceError, open_source
+from ..sources import SourceError
+from .realsense_bag import open_recording
 
 
 def camera_info_msg(intr, width, height, stamp, frame_id):
@@ -57,6 +61,34 @@ def resize_frame(frame, width):
     intr = (None if frame.intrinsics is None
             else scale_intrinsics(frame.intrinsics, (w, h), size))
     return frame._replace(bgr=bgr, depth=depth, intrinsics=intr)
+
+
+class CameraFramePublisher:
+    """Publishes frames as a live camera does: colour (bgr8), aligned depth (16UC1 mm) and
+    the colour CameraInfo, stamped when sent. The video driver and the player (a RealSense
+    recording chosen for replay) share it."""
+
+    def __init__(self, color_topic, depth_topic, info_topic,
+                 frame_id="camera_color_optical_frame"):
+        self.bridge, self.frame_id = CvBridge(), frame_id
+        self.color = rospy.Publisher(color_topic, Image, queue_size=2)
+        self.depth = rospy.Publisher(depth_topic, Image, queue_size=2)
+        self.info = rospy.Publisher(info_topic, CameraInfo, queue_size=2)
+        self.publishers = {"color": self.color, "depth": self.depth, "info": self.info}
+
+    def publish(self, frame):
+        stamp = rospy.Time.now()
+        cmsg = self.bridge.cv2_to_imgmsg(frame.bgr, "bgr8")
+        cmsg.header.stamp, cmsg.header.frame_id = stamp, self.frame_id
+        if frame.intrinsics is not None:
+            self.info.publish(camera_info_msg(frame.intrinsics, frame.bgr.shape[1],
+                                              frame.bgr.shape[0], stamp, self.frame_id))
+        if frame.depth is not None:
+            dmsg = self.bridge.cv2_to_imgmsg(depth_in_millimetres(frame.depth, frame.depth_scale),
+                                             "16UC1")
+            dmsg.header.stamp, dmsg.header.frame_id = stamp, self.frame_id
+            self.depth.publish(dmsg)
+        self.color.publish(cmsg)
 
 
 # A looped clip is decoded once and replayed from memory up to this size (decoding a 1080p
@@ -113,6 +145,8 @@ def main():
     max_frames = int(rospy.get_param("~max_frames", 0)) or None
     frame_id = rospy.get_param("~frame_id", "camera_color_optical_frame")
     width = int(rospy.get_param("~width", 0))
+    bag_topics = {"color_topic": rospy.get_param("~bag_color_topic", "") or None,
+                  "depth_topic": rospy.get_param("~bag_depth_topic", "") or None}
     if width < 0 or 0 < width < 16:
         rospy.logfatal(f"video_driver: ~width {width} is not a frame width: use 0 (as recorded) "
                        "or at least 16 pixels")
@@ -121,28 +155,12 @@ def main():
         rospy.logfatal("video_driver: no ~path given: pass video:=/path/to/file (a RealSense "
                        ".bag, a video or a folder of images)")
         return 1
-    bridge = CvBridge()
-    pub_c = rospy.Publisher(rospy.get_param("~color_topic", "/camera/color/image_raw"), Image,
-                            queue_size=2)
-    pub_d = rospy.Publisher(rospy.get_param("~depth_topic",
-                                            "/camera/aligned_depth_to_color/image_raw"), Image,
-                            queue_size=2)
-    pub_i = rospy.Publisher(rospy.get_param("~info_topic", "/camera/color/camera_info"),
-                            CameraInfo, queue_size=2)
-
-    def publish(frame):
-        stamp = rospy.Time.now()
-        cmsg = bridge.cv2_to_imgmsg(frame.bgr, "bgr8")
-        cmsg.header.stamp, cmsg.header.frame_id = stamp, frame_id
-        if frame.intrinsics is not None:
-            pub_i.publish(camera_info_msg(frame.intrinsics, frame.bgr.shape[1],
-                                          frame.bgr.shape[0], stamp, frame_id))
-        if frame.depth is not None:
-            dmsg = bridge.cv2_to_imgmsg(depth_in_millimetres(frame.depth, frame.depth_scale),
-                                        "16UC1")
-            dmsg.header.stamp, dmsg.header.frame_id = stamp, frame_id
-            pub_d.publish(dmsg)
-        pub_c.publish(cmsg)
+    camera = CameraFramePublisher(rospy.get_param("~color_topic", "/camera/color/image_raw"),
+                                  rospy.get_param("~depth_topic",
+                                                  "/camera/aligned_depth_to_color/image_raw"),
+                                  rospy.get_param("~info_topic", "/camera/color/camera_info"),
+                                  frame_id)
+    publish, pub_c = camera.publish, camera.color
 
     # Give subscribers a moment to connect, so the first frames are not lost.
     wait_until = time.monotonic() + float(rospy.get_param("~wait_s", 10.0))
@@ -157,7 +175,7 @@ def main():
             total += play(cache, publish, fps, rospy.is_shutdown)
             continue
         try:
-            source = open_source(path, fps=fps, max_frames=max_frames)
+            source = open_recording(path, fps=fps, max_frames=max_frames, **bag_topics)
         except SourceError as exc:
             rospy.logfatal(f"video_driver: {exc}")
             return 1
