@@ -15,7 +15,7 @@ import rosbag
 
 from peppertrace.ros.realsense_bag import open_recording
 from peppertrace.ros.realsense_bag_writer import write_realsense_bag
-from peppertrace.sources import SourceError
+from peppertrace.io.sources import SourceError
 
 REPO = Path(__file__).resolve().parents[2]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
@@ -159,7 +159,7 @@ def test_old_spelling_and_plain_images_read_the_depth_units_option(tmp_path, fra
 
 
 def run_offline(*argv):
-    proc = subprocess.run([sys.executable, "-m", "peppertrace.cli", "offline", *map(str, argv)],
+    proc = subprocess.run([sys.executable, "-m", "peppertrace.apps.cli", "offline", *map(str, argv)],
                           capture_output=True, text=True, timeout=240, cwd=REPO)
     return proc.returncode, proc.stderr
 

@@ -13,7 +13,7 @@ BAG_FRAMES = 60
 
 
 def _convert(path, *extra):
-    from peppertrace.cli import build_parser
+    from peppertrace.apps.cli import build_parser
 
     with tempfile.TemporaryDirectory() as out:
         args = build_parser().parse_args(["offline", str(path), "--out", out, "--quiet", *extra])

@@ -1,6 +1,6 @@
 """ROS 1 ``.bag`` recordings as frame sources: RealSense recordings and plain camera bags.
 
-``open_recording`` is ``peppertrace.sources.open_source`` with ``.bag`` files looked at first
+``open_recording`` is ``peppertrace.io.sources.open_source`` with ``.bag`` files looked at first
 (with rosbag, which reads only the index), because pyrealsense2 does not fail cleanly on every
 bag: it kills the process (segmentation fault) on a bz2-compressed one (``rosbag compress``'s
 default). So:
@@ -22,7 +22,7 @@ import numpy as np
 
 from ..core.align import align_depth_to_color, is_aligned
 from ..core.depth import Intrinsics
-from ..sources import Frame, SourceError, _Source, open_source
+from ..io.sources import Frame, SourceError, _Source, open_source
 from . import realsense_bag_layout as L
 
 PYREALSENSE_COMPRESSIONS = ("none", "lz4")
@@ -43,7 +43,7 @@ def open_bag(path, max_frames=None, color_topic=None, depth_topic=None):
         reason = f"pyrealsense2 cannot read {compression}-compressed bags"
     else:
         try:
-            from ..sources import RealSenseSource
+            from ..io.sources import RealSenseSource
             source = RealSenseSource(path, max_frames)
             bag.close()
             return source
