@@ -2,6 +2,7 @@
 import queue
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -157,3 +158,52 @@ def test_arm_replay_needs_a_known_pose(rospy_node, tmp_path):
     player, _ = make_player(tmp_path, pose_max_age_s=0.0)
     with pytest.raises(InterfaceError, match="connect the robot"):
         player.start(player.resolve("w"))
+
+
+def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
+    """An old RealSense .bag (written here in librealsense's layout from the sample video's
+    frames and a made depth plane) chosen for replay publishes colour, aligned depth in
+    millimetres and the recorded intrinsics on the camera topics, every frame."""
+    import cv2
+    from sensor_msgs.msg import CameraInfo, Image
+    from peppertrace.ros.realsense_bag_writer import write_realsense_bag
+    video = Path(__file__).resolve().parents[2] / ".cache/samples/pose2sim/videos/cam01.mp4"
+    assert video.exists(), "run 'make setup' (scripts/fetch_sample.py) for the sample video"
+    cap = cv2.VideoCapture(str(video))
+    frames = [cv2.resize(cap.read()[1], (135, 240)) for _ in range(8)]
+    cap.release()
+    depth = np.full((120, 90), 25000, np.uint16)          # 2.5 m in units of 0.1 mm
+    path = tmp_path / "data" / "camera_take.bag"
+    path.parent.mkdir(parents=True)
+    write_realsense_bag(path, frames, [depth] * 8, fps=10, depth_scale=0.0001,
+                        color_intrinsics=(160.0, 161.0, 67.0, 119.5),
+                        depth_intrinsics=(80.0, 80.0, 44.5, 59.5))
+    got = {"color": [], "depth": [], "info": []}
+    subs = [rospy_node.Subscriber(t, cls, got[k].append, queue_size=100) for k, t, cls in (
+        ("color", "/camera/color/image_raw", Image),
+        ("depth", "/camera/aligned_depth_to_color/image_raw", Image),
+        ("info", "/camera/color/camera_info", CameraInfo))]
+    shown = []
+    player = BagPlayer(tmp_path / "data", display=lambda *a: shown.append(a[-1]))
+    posted = queue.Queue()
+    player.setup(lambda trigger, **k: posted.put(trigger))
+    try:
+        rec = player.resolve(str(path))
+        assert rec.camera_recording and not rec.commands_arms
+        player.start(rec)
+        assert posted.get(timeout=30) == "replay_finished"
+        time.sleep(0.3)
+    finally:
+        for s in subs:
+            s.unregister()
+        player.shutdown()
+    assert len(got["color"]) == len(got["depth"]) == len(got["info"]) == 8
+    assert all((m.width, m.height, m.encoding) == (135, 240, "bgr8") for m in got["color"])
+    assert all(m.encoding == "16UC1" and (m.width, m.height) == (135, 240) for m in got["depth"])
+    mm = np.frombuffer(got["depth"][3].data, np.uint16)
+    assert set(np.unique(mm)) <= {0, 2500} and (mm == 2500).mean() > 0.9
+    assert list(got["info"][0].K) == pytest.approx([160.0, 0, 67.0, 0, 161.0, 119.5, 0, 0, 1])
+    stamps = [m.header.stamp.to_sec() for m in got["color"]]
+    assert stamps == sorted(stamps) and len(set(stamps)) == 8
+    assert any("read by pyrealsense2" in s for s in shown), shown
+    assert any("8 frames played" in s for s in shown), shown

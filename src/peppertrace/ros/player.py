@@ -138,6 +138,7 @@ class BagPlayer(Player):
         if not starts:
             raise InterfaceError(f"{name} holds no messages: choose another recording")
         if len(paths) == 1 and is_realsense_recording(topics):
+            self._check_no_camera_running()
             return Recording(paths=[str(paths[0])], topics=sorted(topics), commands_arms=False,
                              duration=max(ends) - min(starts), name=name,
                              camera_recording=True)
@@ -257,6 +258,19 @@ class BagPlayer(Player):
                 pubs[topic].publish(msg)
         return True
 
+    def _check_no_camera_running(self):
+        """A camera recording on the camera topics must not mix with a live camera's frames."""
+        try:
+            publishers, _, _ = _system_state()
+        except Exception:  # noqa: BLE001 -- no answer from the master: nothing to compare
+            return
+        others = [n for n in dict(publishers).get(self.roles["color"], [])
+                  if n != rospy.get_name()]
+        if others:
+            raise InterfaceError(f"{', '.join(others)} already publishes {self.roles['color']}: "
+                                 "a camera recording would mix with its frames; stop that "
+                                 "camera, or launch with video:=<recording> instead")
+
     def _play_camera(self, recording):
         from peppertrace.ros.realsense_bag import open_recording
         from peppertrace.ros.video_driver import CameraFramePublisher, play
@@ -265,8 +279,11 @@ class BagPlayer(Player):
                                           self.roles["color_info"])
             self.display("INFO", COMPONENT, f"playing the camera recording {source.describe()} "
                          f"on {self.roles['color']}")
-            self._wait_for_subscribers(camera.publishers)
-            n = play(source, camera.publish, stop=self._stop.is_set)
+            try:
+                self._wait_for_subscribers(camera.publishers)
+                n = play(source, camera.publish, stop=self._stop.is_set)
+            finally:
+                camera.close()
         self.display("INFO", COMPONENT, f"camera recording {recording.name}: {n} frames played")
         return not self._stop.is_set()
 

@@ -88,6 +88,10 @@ class CameraFramePublisher:
             self.depth.publish(dmsg)
         self.color.publish(cmsg)
 
+    def close(self):
+        for pub in self.publishers.values():
+            pub.unregister()
+
 
 # A looped clip is decoded once and replayed from memory up to this size (decoding a 1080p
 # video at 60 fps takes most of a core that inference needs).
