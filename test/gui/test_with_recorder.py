@@ -92,3 +92,43 @@ def test_gui_drives_the_real_recorder(app_window, qtbot, monkeypatch):
                     timeout=15000)
     assert not (Path(w.config["data_dir"]) / "from_gui").exists()
     assert any("[Data Logger]" in line for line in w.log_view.lines())
+
+
+def test_browse_plays_an_old_realsense_recording_as_the_camera(app_window, rospy_node, qtbot,
+                                                               monkeypatch):
+    """BROWSE, START: the recorder's player publishes a RealSense .bag's frames (written here
+    in librealsense's layout from the sample video, with a made depth plane) on the camera
+    topics, with its intrinsics, as the live camera would."""
+    import cv2
+    import numpy as np
+    from PyQt5.QtWidgets import QFileDialog
+    from sensor_msgs.msg import CameraInfo, Image
+    from peppertrace.ros.realsense_bag_writer import write_realsense_bag
+    video = Path(__file__).resolve().parents[2] / ".cache/samples/pose2sim/videos/cam01.mp4"
+    assert video.exists(), "run 'make setup' (scripts/fetch_sample.py) for the sample video"
+    cap = cv2.VideoCapture(str(video))
+    frames = [cv2.resize(cap.read()[1], (90, 160)) for _ in range(6)]
+    cap.release()
+    w = app_window
+    bag = Path(w.config["data_dir"]) / "camera_take.bag"
+    write_realsense_bag(bag, frames, [np.full((160, 90), 1800, np.uint16)] * 6, fps=10,
+                        color_intrinsics=(120.0, 120.0, 44.5, 79.5))
+    heard = {"color": [], "info": []}
+    subs = [rospy_node.Subscriber("/camera/color/image_raw", Image, heard["color"].append),
+            rospy_node.Subscriber("/camera/color/camera_info", CameraInfo, heard["info"].append)]
+    try:
+        qtbot.waitUntil(lambda: state_has(w, "Robot_Disconnected"), timeout=30000)
+        qtbot.waitUntil(lambda: w.bridge.publisher.get_num_connections() > 0, timeout=10000)
+        monkeypatch.setattr(QFileDialog, "getOpenFileName",
+                            staticmethod(lambda *a, **k: (str(bag), a[3])))
+        w.browse_button.click()
+        assert w.path_edit.text() == str(bag)
+        w.start_replay_button.click()
+        qtbot.waitUntil(lambda: any("camera_take.bag: 6 frames played" in line
+                                    for line in w.log_view.lines()), timeout=30000)
+    finally:
+        for s in subs:
+            s.unregister()
+    assert len(heard["color"]) == 6 and heard["color"][0].width == 90
+    assert list(heard["info"][0].K)[:3] == [120.0, 0.0, 44.5]
+    assert any("read by pyrealsense2" in line for line in w.log_view.lines())

@@ -207,3 +207,28 @@ def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
     assert stamps == sorted(stamps) and len(set(stamps)) == 8
     assert any("read by pyrealsense2" in s for s in shown), shown
     assert any("8 frames played" in s for s in shown), shown
+
+
+def test_a_realsense_recording_is_refused_while_a_camera_publishes(roscore, rospy_node, tmp_path):
+    import subprocess
+    from peppertrace.ros.realsense_bag_writer import write_realsense_bag
+    path = tmp_path / "data" / "take.bag"
+    path.parent.mkdir(parents=True)
+    write_realsense_bag(path, [np.zeros((24, 32, 3), np.uint8)] * 2,
+                        [np.full((24, 32), 2000, np.uint16)] * 2, fps=10)
+    camera = subprocess.Popen(["rostopic", "pub", "-r", "1", "/camera/color/image_raw",
+                               "sensor_msgs/Image", "{}"], env=roscore,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    player, _ = make_player(tmp_path)
+    try:
+        from peppertrace.ros.player import _system_state
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and "/camera/color/image_raw" not in dict(
+                _system_state()[0]):
+            time.sleep(0.1)
+        with pytest.raises(InterfaceError, match="already publishes /camera/color/image_raw"):
+            player.resolve(str(path))
+    finally:
+        camera.terminate()
+        camera.wait(10)
+        player.shutdown()
