@@ -3,7 +3,8 @@
 No RGB-D recording of a person exists in any package, so tests make one: real colour frames
 plus a depth image made for them, recorded through librealsense's own recorder from a
 ``software_device``. librealsense 2.56+ (pyrealsense2 2.59 here) records only the ROS 2
-``.db3`` format; its playback reads that and the older ROS 1 ``.bag``.
+``.db3`` format; its playback reads that and the older ROS 1 ``.bag``, which
+peppertrace.ros.realsense_bag_writer writes (with rosbag) in librealsense's layout.
 """
 import time
 
