@@ -45,11 +45,13 @@ def bench_offline(video=VIDEO):
 
 
 def bench_offline_realsense_bag(video=VIDEO):
-    """The same command on a RealSense .bag (depth mode): pyrealsense2 vs rosbag reading."""
+    """The same command on a RealSense .bag (depth mode) by each reader, and the readers alone
+    on one LZ4 bag (the rosbag reader aligns depth itself; pyrealsense2 uses rs.align)."""
     if not Path(video).exists():
         return [("offline .bag: sample video", "missing: run make setup", "", None)]
     import cv2
     import numpy as np
+    from peppertrace.ros.realsense_bag import RosbagRealSense, _open_index, open_recording
     from peppertrace.ros.realsense_bag_writer import write_realsense_bag
 
     cap = cv2.VideoCapture(str(video))
@@ -59,9 +61,9 @@ def bench_offline_realsense_bag(video=VIDEO):
     depth = np.full((480, 270), 2500, np.uint16)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        walls = {}
+        bags = {}
         for compression, reader in (("lz4", "pyrealsense2"), ("bz2", "rosbag")):
-            bag = Path(tmp) / f"recording_{compression}.bag"
+            bag = bags[compression] = Path(tmp) / f"recording_{compression}.bag"
             write_realsense_bag(bag, frames, [depth] * len(frames), fps=30,
                                 depth_intrinsics=(270 * 0.7, 270 * 0.7, 135, 240),
                                 compression=compression)
@@ -70,10 +72,22 @@ def bench_offline_realsense_bag(video=VIDEO):
                 rows.append((f"offline .bag ({reader})", f"failed (exit {code}, "
                              f"{summary and summary['reader']})", "", None))
                 continue
-            walls[reader] = wall
-            rows.append((f"offline .bag: conversion speed, {reader} ({summary['mode']} mode)",
-                         summary["frames"] / wall, "fps", None))
-        if len(walls) == 2:
-            rows.append(("offline .bag: rosbag reader time / pyrealsense2's",
-                         walls["rosbag"] / walls["pyrealsense2"], "x", None))
+            rows.append((f"offline .bag ({compression}): conversion speed, {reader} "
+                         f"({summary['mode']} mode)", summary["frames"] / wall, "fps", None))
+        per_frame = {}
+        for reader in ("pyrealsense2", "rosbag"):
+            if reader == "pyrealsense2":
+                source = open_recording(bags["lz4"])
+            else:
+                index = _open_index(bags["lz4"])
+                source = RosbagRealSense(bags["lz4"], index, index.get_type_and_topic_info()
+                                         .topics, "bench")
+            start = time.monotonic()
+            with source:
+                n = sum(1 for _ in source)
+            per_frame[reader] = (time.monotonic() - start) / max(n, 1) * 1000
+            rows.append((f"offline .bag (lz4): reading, {reader}", per_frame[reader],
+                         "ms/frame", None))
+        rows.append(("offline .bag: rosbag reader / pyrealsense2 (reading)",
+                     per_frame["rosbag"] / per_frame["pyrealsense2"], "x", None))
     return rows

@@ -33,18 +33,24 @@ def align_depth_to_color(depth, depth_intr: Intrinsics, color_intr: Intrinsics, 
     h, w = int(color_shape[0]), int(color_shape[1])
     v, u = np.nonzero(depth > 0)
     raw = depth[v, u]
-    z = raw.astype(np.float64) * depth_scale
-    r = np.asarray(rotation, float).reshape(3, 3)
-    t = np.asarray(translation, float).reshape(3)
+    # float32 like librealsense's align, and no temporaries beyond what the formula needs.
+    z = raw.astype(np.float32) * np.float32(depth_scale)
+    r = np.asarray(rotation, np.float32).reshape(3, 3)
+    t = np.asarray(translation, np.float32).reshape(3)
     corners = []
     for off in (-0.5, 0.5):
-        x = (u + off - depth_intr.cx) / depth_intr.fx * z
-        y = (v + off - depth_intr.cy) / depth_intr.fy * z
-        p = r @ np.vstack([x, y, z]) + t[:, None]
+        xn = ((np.arange(depth.shape[1], dtype=np.float32) + off - depth_intr.cx)
+              / depth_intr.fx)[u]
+        yn = ((np.arange(depth.shape[0], dtype=np.float32) + off - depth_intr.cy)
+              / depth_intr.fy)[v]
+        # p = R (xn z, yn z, z) + t = z (R (xn, yn, 1)) + t
+        pz = (r[2, 0] * xn + r[2, 1] * yn + r[2, 2]) * z + t[2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            cx = color_intr.fx * p[0] / p[2] + color_intr.cx
-            cy = color_intr.fy * p[1] / p[2] + color_intr.cy
-        corners.append((np.floor(cx + 0.5), np.floor(cy + 0.5), p[2]))
+            fz = 1.0 / pz
+            px = ((r[0, 0] * xn + r[0, 1] * yn + r[0, 2]) * z + t[0]) * fz
+            py = ((r[1, 0] * xn + r[1, 1] * yn + r[1, 2]) * z + t[1]) * fz
+        corners.append((np.floor(color_intr.fx * px + (color_intr.cx + 0.5)),
+                        np.floor(color_intr.fy * py + (color_intr.cy + 0.5)), pz))
     (x0, y0, z0), (x1, y1, z1) = corners
     x0, x1 = np.minimum(x0, x1), np.maximum(x0, x1)
     y0, y1 = np.minimum(y0, y1), np.maximum(y0, y1)
@@ -54,13 +60,19 @@ def align_depth_to_color(depth, depth_intr: Intrinsics, color_intr: Intrinsics, 
     x0, x1, y0, y1, raw = x0[keep], x1[keep], y0[keep], y1[keep], raw[keep]
     x0, y0 = np.maximum(x0, 0).astype(np.int64), np.maximum(y0, 0).astype(np.int64)
     x1, y1 = np.minimum(x1, w - 1).astype(np.int64), np.minimum(y1, h - 1).astype(np.int64)
-    fill = np.iinfo(np.uint32).max
-    out = np.full(h * w, fill, np.uint32 if depth.dtype.kind in "ui" else np.float64)
-    if out.dtype == np.float64:
-        out[:] = np.inf
-    for dy in range(int((y1 - y0).max(initial=-1)) + 1):
-        for dx in range(int((x1 - x0).max(initial=-1)) + 1):
-            m = (x0 + dx <= x1) & (y0 + dy <= y1)
-            np.minimum.at(out, (y0[m] + dy) * w + x0[m] + dx, raw[m])
-    out[(out == fill) | ~np.isfinite(out)] = 0
+    # ufunc.at is fast only when the values already have the output's dtype.
+    kind = np.uint32 if depth.dtype.kind in "ui" else np.float64
+    fill = np.iinfo(np.uint32).max if kind is np.uint32 else np.inf
+    out = np.full(h * w, fill, kind)
+    raw = raw.astype(kind)
+    base = y0 * w + x0
+    fw, fh = x1 - x0, y1 - y0
+    for dy in range(int(fh.max(initial=-1)) + 1):
+        for dx in range(int(fw.max(initial=-1)) + 1):
+            m = (fw >= dx) & (fh >= dy)
+            if m.all():
+                np.minimum.at(out, base + (dy * w + dx), raw)
+            else:
+                np.minimum.at(out, base[m] + (dy * w + dx), raw[m])
+    out[out == fill] = 0
     return out.reshape(h, w).astype(depth.dtype)
