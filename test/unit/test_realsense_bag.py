@@ -255,3 +255,40 @@ def test_truncated_plain_and_broken_bags_get_one_clear_line(tmp_path, frames):
     one_line_error(*run_offline(junk, "--out", tmp_path / "o3"), "not a readable ROS 1 bag")
     one_line_error(*run_offline(plain, "--out", tmp_path / "o4", "--color-topic", "/nope"),
                    "--color-topic /nope is not a sensor_msgs/Image topic")
+
+
+def filtered(src, dst, drop):
+    """`rosbag filter` as a user trims a recording: the messages kept byte for byte."""
+    with rosbag.Bag(str(src)) as bag, rosbag.Bag(str(dst), "w") as out:
+        for topic, raw, t in bag.read_messages(raw=True):
+            if not drop(topic):
+                out.write(topic, raw, t, raw=True)
+    return dst
+
+
+def test_a_bag_pyrealsense2_refuses_is_read_with_rosbag(tmp_path, frames):
+    """Without the sensors' info topics pyrealsense2 finds no stream (a RuntimeError, not a
+    crash); the rosbag reader needs only the streams' own topics."""
+    whole = tmp_path / "whole.bag"
+    write(whole, frames[:3])
+    trimmed = filtered(whole, tmp_path / "trimmed.bag",
+                       lambda t: t in ("/device_0/sensor_0/info", "/device_0/sensor_1/info"))
+    ref_source, ref = read_all(whole)
+    source, got = read_all(trimmed)
+    assert "read with rosbag (pyrealsense2 refused it: No streams are selected!)" in \
+        source.describe()
+    assert len(got) == 3 and source.intrinsics == pytest.approx(COLOR_INTR)
+    for a, b in zip(ref, got):
+        assert np.array_equal(a.bgr, b.bgr) and np.array_equal(a.depth, b.depth)
+        assert a.t == pytest.approx(b.t, abs=1e-6)
+
+
+def test_pyrealsense2_takes_each_frames_own_depth_units(tmp_path, frames):
+    """Without the Depth Units option pyrealsense2's sensor reports a made-up 0.01 m; the
+    frames (librealsense 2.45+) carry their own units, which the source uses."""
+    whole = tmp_path / "whole.bag"
+    write_realsense_bag(whole, frames[:2], [made_depth()] * 2, fps=FPS, depth_scale=0.0001)
+    trimmed = filtered(whole, tmp_path / "no_option.bag", lambda t: "/option/" in t)
+    source, got = read_all(trimmed)
+    assert "read by pyrealsense2" in source.describe()
+    assert [f.depth_scale for f in got] == pytest.approx([0.0001, 0.0001])

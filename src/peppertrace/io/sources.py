@@ -189,7 +189,11 @@ class RealSenseSource(_Source):
         self.depth_scale = None
         self.align = None
         if self.has_depth:
-            self.depth_scale = float(self.profile.get_device().first_depth_sensor().get_depth_scale())
+            try:
+                self.depth_scale = float(
+                    self.profile.get_device().first_depth_sensor().get_depth_scale())
+            except RuntimeError:
+                self.depth_scale = None   # no depth sensor recorded: the frames' own units
             self.align = rs.align(rs.stream.color)
 
     def describe(self):
@@ -228,13 +232,17 @@ class RealSenseSource(_Source):
             else:
                 raise SourceError(f"{self.path}: colour format {fmt} not supported: record rgb8, "
                                   f"bgr8 or yuyv")
-            depth = None
+            depth = scale = None
             if self.has_depth:
                 d = frames.get_depth_frame()
                 depth = np.asanyarray(d.get_data()).copy() if d else None
+                # Each frame's own units where it has them (librealsense 2.45+ records
+                # them in every frame; without a Depth Units option the sensor's is a guess).
+                units = d.get_units() if d else 0.0
+                scale = float(units) if units else self.depth_scale
             ts = c.get_timestamp() / 1000.0
             t0 = ts if t0 is None else t0
-            yield Frame(ts - t0, img, depth, self.depth_scale if depth is not None else None,
+            yield Frame(ts - t0, img, depth, scale if depth is not None else None,
                         self.intrinsics)
 
     def close(self):
