@@ -1,6 +1,5 @@
 """Depth aligned to colour from intrinsics and extrinsics (peppertrace.core.align), pure numpy."""
 import numpy as np
-import pytest
 
 from peppertrace.core.align import align_depth_to_color, is_aligned
 from peppertrace.core.depth import Intrinsics

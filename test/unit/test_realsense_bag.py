@@ -65,7 +65,8 @@ def test_the_written_bag_has_librealsenses_layout(tmp_path, frames):
         version = next(bag.read_messages(["/file_version"]))
         units = next(bag.read_messages(["/device_0/sensor_0/option/Depth_Units/value"]))
         raw = next(bag.read_messages(["/device_0/sensor_0/Depth_0/image/data"], raw=True))
-        meta = [m.key for _, m, _ in bag.read_messages(["/device_0/sensor_1/Color_0/image/metadata"])]
+        meta = [m.key for _, m, _ in
+                bag.read_messages(["/device_0/sensor_1/Color_0/image/metadata"])]
     # Names, types and md5sums as librealsense's ros_file_format.h and its message headers.
     assert types == {
         "/file_version": "std_msgs/UInt32",
@@ -159,8 +160,8 @@ def test_old_spelling_and_plain_images_read_the_depth_units_option(tmp_path, fra
 
 
 def run_offline(*argv):
-    proc = subprocess.run([sys.executable, "-m", "peppertrace.apps.cli", "offline", *map(str, argv)],
-                          capture_output=True, text=True, timeout=240, cwd=REPO)
+    proc = subprocess.run([sys.executable, "-m", "peppertrace.apps.cli", "offline",
+                           *map(str, argv)], capture_output=True, text=True, timeout=240, cwd=REPO)
     return proc.returncode, proc.stderr
 
 
@@ -292,3 +293,12 @@ def test_pyrealsense2_takes_each_frames_own_depth_units(tmp_path, frames):
     source, got = read_all(trimmed)
     assert "read by pyrealsense2" in source.describe()
     assert [f.depth_scale for f in got] == pytest.approx([0.0001, 0.0001])
+
+
+def test_a_recording_without_colour_says_so(tmp_path, frames):
+    whole = tmp_path / "whole.bag"
+    write(whole, frames[:2])
+    depth_only = filtered(whole, tmp_path / "depth_only.bag", lambda t: "/Color_0/" in t)
+    with pytest.raises(SourceError, match=r"a RealSense recording without a colour stream "
+                                          r"\(it has Depth\): record with colour enabled"):
+        open_recording(depth_only)

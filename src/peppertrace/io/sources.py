@@ -170,7 +170,8 @@ class RealSenseSource(_Source):
             self.profile = self.pipe.start(cfg)
         except RuntimeError as exc:
             raise SourceError(f"{path}: not a readable RealSense recording ({exc}): record one "
-                              f"with 'peppertrace camera record OUT.bag' or realsense-viewer") from exc
+                              f"with 'peppertrace camera record OUT.db3' or realsense-viewer"
+                              ) from exc
         self.playback = self.profile.get_device().as_playback()
         # Every frame, as fast as we read: the caller paces to the recorded times.
         self.playback.set_real_time(False)

@@ -98,15 +98,18 @@ def _image_topics(topics):
 
 def _not_realsense(path, topics):
     images = _image_topics(topics)
-    why = ("no /file_version topic" if L.FILE_VERSION_TOPIC not in topics
-           else "no colour stream (/device_0/sensor_<i>/Color_<j>/image/data)")
+    if L.FILE_VERSION_TOPIC in topics:
+        streams = sorted({m.group(3) for t in topics if (m := L.IMAGE_TOPIC.match(t))})
+        return (f"{path}: a RealSense recording without a colour stream (it has "
+                f"{', '.join(streams) or 'no image stream'}): record with colour enabled")
     if not images:
-        return (f"{path}: a ROS 1 bag but not a RealSense recording ({why}) and it holds no "
-                f"sensor_msgs/Image topic: record the camera's colour and aligned depth images")
-    return (f"{path}: a ROS 1 bag but not a RealSense recording ({why}); its sensor_msgs/Image "
-            f"topics are {', '.join(images)}: name the colour and aligned depth ones with "
-            f"--color-topic and --depth-topic (video driver: video_color_topic:=, "
-            f"video_depth_topic:=)")
+        return (f"{path}: a ROS 1 bag but not a RealSense recording (no /file_version topic) "
+                f"and it holds no sensor_msgs/Image topic: record the camera's colour and "
+                f"aligned depth images")
+    return (f"{path}: a ROS 1 bag but not a RealSense recording (no /file_version topic); its "
+            f"sensor_msgs/Image topics are {', '.join(images)}: name the colour and aligned "
+            f"depth ones with --color-topic and --depth-topic (video driver: "
+            f"video_color_topic:=, video_depth_topic:=)")
 
 
 def _first(bag, topic):
