@@ -302,3 +302,16 @@ def test_a_recording_without_colour_says_so(tmp_path, frames):
     with pytest.raises(SourceError, match=r"a RealSense recording without a colour stream "
                                           r"\(it has Depth\): record with colour enabled"):
         open_recording(depth_only)
+
+
+def test_a_version_1_recording_goes_to_pyrealsense2_only(tmp_path):
+    """librealsense 2.0-beta recordings (/FILE_VERSION = 1, realsense_legacy_msgs) are
+    pyrealsense2's alone: this one (a version topic and nothing else) it refuses, and the
+    message says what it is instead of calling it no RealSense recording."""
+    from std_msgs.msg import UInt32
+    from genpy import Time
+    path = tmp_path / "beta.bag"
+    with rosbag.Bag(str(path), "w") as bag:
+        bag.write("/FILE_VERSION", UInt32(1), Time(0, 1))
+    with pytest.raises(SourceError, match="file version 1 .* pyrealsense2 refused it"):
+        open_recording(path)

@@ -34,7 +34,8 @@ def open_bag(path, max_frames=None, color_topic=None, depth_topic=None):
     topics = bag.get_type_and_topic_info().topics
     if color_topic or depth_topic:
         return ImageTopicsBag(path, bag, topics, color_topic, depth_topic, max_frames)
-    if L.FILE_VERSION_TOPIC not in topics or not _streams(topics, "Color"):
+    legacy = L.LEGACY_FILE_VERSION_TOPIC in topics
+    if not legacy and (L.FILE_VERSION_TOPIC not in topics or not _streams(topics, "Color")):
         bag.close()
         raise SourceError(_not_realsense(path, topics))
     compression = bag.get_compression_info().compression
@@ -51,6 +52,13 @@ def open_bag(path, max_frames=None, color_topic=None, depth_topic=None):
             reason = "pyrealsense2 is not installed"
         except SourceError as exc:
             reason = f"pyrealsense2 refused it: {exc.__cause__ or exc}"
+    if legacy:
+        bag.close()
+        raise SourceError(f"{path}: a RealSense recording of file version 1 (librealsense 2.0 "
+                          f"betas) that only pyrealsense2 reads, and {reason}: "
+                          + ("'rosbag decompress' it, then try again"
+                             if compression not in PYREALSENSE_COMPRESSIONS else
+                             "open it in realsense-viewer and record it again"))
     return RosbagRealSense(path, bag, topics, reason, max_frames)
 
 

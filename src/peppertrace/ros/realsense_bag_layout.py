@@ -24,6 +24,7 @@ import struct
 import numpy as np
 
 FILE_VERSION_TOPIC = "/file_version"
+LEGACY_FILE_VERSION_TOPIC = "/FILE_VERSION"   # file version 1 (librealsense 2.0 betas, 2017)
 DEVICE = "/device_0"
 STATIC_TIME = (0, 1)   # ros::TIME_MIN: librealsense's "static file info" time
 
