@@ -209,7 +209,8 @@ def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
     assert any("8 frames played" in s for s in shown), shown
 
 
-def test_a_realsense_recording_is_refused_while_a_camera_publishes(roscore, rospy_node, tmp_path):
+def test_a_realsense_recording_is_refused_while_a_live_camera_publishes(roscore, rospy_node,
+                                                                       tmp_path):
     import subprocess
     from peppertrace.ros.realsense_bag_writer import write_realsense_bag
     path = tmp_path / "data" / "take.bag"
@@ -228,7 +229,12 @@ def test_a_realsense_recording_is_refused_while_a_camera_publishes(roscore, rosp
             time.sleep(0.1)
         with pytest.raises(InterfaceError, match="already publishes /camera/color/image_raw"):
             player.resolve(str(path))
+        # A camera killed outright stays registered at the master: it no longer counts.
+        camera.kill()
+        camera.wait(10)
+        assert "/camera/color/image_raw" in dict(_system_state()[0])
+        assert player.resolve(str(path)).camera_recording
     finally:
-        camera.terminate()
+        camera.kill()
         camera.wait(10)
         player.shutdown()

@@ -23,6 +23,7 @@ from peppertrace.core.interfaces import InterfaceError, Player
 from peppertrace.core.record_topics import topic_roles
 from peppertrace.core.replay import ARMS, Recording, arm_vectors, lead_in_for_arms, sanitise
 from peppertrace.ros.bag_info import bag_summary
+from peppertrace.ros.camera_replay import check_no_live_camera
 from peppertrace.ros.realsense_bag import is_realsense_recording
 
 COMPONENT = "Player"
@@ -138,7 +139,7 @@ class BagPlayer(Player):
         if not starts:
             raise InterfaceError(f"{name} holds no messages: choose another recording")
         if len(paths) == 1 and is_realsense_recording(topics):
-            self._check_no_camera_running()
+            check_no_live_camera(self.roles["color"])
             return Recording(paths=[str(paths[0])], topics=sorted(topics), commands_arms=False,
                              duration=max(ends) - min(starts), name=name,
                              camera_recording=True)
@@ -257,19 +258,6 @@ class BagPlayer(Player):
             elif topic in pubs:
                 pubs[topic].publish(msg)
         return True
-
-    def _check_no_camera_running(self):
-        """A camera recording on the camera topics must not mix with a live camera's frames."""
-        try:
-            publishers, _, _ = _system_state()
-        except Exception:  # noqa: BLE001 -- no answer from the master: nothing to compare
-            return
-        others = [n for n in dict(publishers).get(self.roles["color"], [])
-                  if n != rospy.get_name()]
-        if others:
-            raise InterfaceError(f"{', '.join(others)} already publishes {self.roles['color']}: "
-                                 "a camera recording would mix with its frames; stop that "
-                                 "camera, or launch with video:=<recording> instead")
 
     def _play_camera(self, recording):
         from peppertrace.ros.realsense_bag import open_recording
