@@ -260,18 +260,21 @@ class BagPlayer(Player):
         return True
 
     def _play_camera(self, recording):
+        from peppertrace.ros.camera_publisher import CameraPublisher
         from peppertrace.ros.realsense_bag import open_recording
-        from peppertrace.ros.video_driver import CameraFramePublisher, play
+        from peppertrace.ros.video_driver import play, publish_frame
         with open_recording(recording.paths[0]) as source:
-            camera = CameraFramePublisher(self.roles["color"], self.roles["depth"],
-                                          self.roles["color_info"])
+            camera = CameraPublisher(self.roles["color"], self.roles["depth"],
+                                     self.roles["color_info"])
             self.display("INFO", COMPONENT, f"playing the camera recording {source.describe()} "
                          f"on {self.roles['color']}")
+            pubs = {"color": camera.color, "depth": camera.depth, "info": camera.info}
             try:
-                self._wait_for_subscribers(camera.publishers)
-                n = play(source, camera.publish, stop=self._stop.is_set)
+                self._wait_for_subscribers(pubs)
+                n = play(source, lambda f: publish_frame(camera, f), stop=self._stop.is_set)
             finally:
-                camera.close()
+                for pub in pubs.values():
+                    pub.unregister()
         self.display("INFO", COMPONENT, f"camera recording {recording.name}: {n} frames played")
         return not self._stop.is_set()
 

@@ -11,38 +11,15 @@ the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherw
 ~color_topic, ~depth_topic, ~info_topic, ~frame_id (what it publishes on), ~bag_color_topic and
 ~bag_depth_topic (a plain ROS 1 bag's colour and aligned depth Image topics; a RealSense .bag
 needs neither). Old RealSense .bag files play through pyrealsense2 or rosbag, whichever can
-read them (peppertrace.ros.realsense_bag); the log says which. The node's executable is
-peppertrace.ros.nodes.video_driver.
+read them (peppertrace.ros.realsense_bag); the log says which.
 """
 import time
 
-import numpy as np
 import rospy
-from cv_bridge import CvBridge
-from sensor_msgs.msg import CameraInfo, Image
 
-from ..core.depth import scale_intrinsics
-
-
-def camera_info_msg(intr, width, height, stamp, frame_id):
-    info = CameraInfo()
-    info.header.stamp = stamp
-    info.header.frame_id = frame_id
-    info.width, info.height = width, height
-    info.distortion_model = "plumb_bob"
-    info.D = [0.0] * 5
-    info.K = [intr.fx, 0.0, intr.cx, 0.0, intr.fy, intr.cy, 0.0, 0.0, 1.0]
-    info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-    info.P = [intr.fx, 0.0, intr.cx, 0.0, 0.0, intr.fy, intr.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
-    return info
-
-
-def depth_in_millimetres(depth, scale):
-    """Raw depth units -> uint16 millimetres (what realsense2_camera publishes)."""
-    if abs(scale - 0.001) < 1e-9:
-        return depth.astype(np.uint16, copy=False)
-    mm = np.rint(depth.astype(np.float32) * (scale * 1000.0))
-    return np.clip(mm, 0, 65535).astype(np.uint16)
+from ..core.depth import depth_in_millimetres, scale_intrinsics
+from ..io.sources import SourceError
+from .realsense_bag import open_recording
 
 
 def resize_frame(frame, width):
@@ -59,38 +36,6 @@ def resize_frame(frame, width):
     intr = (None if frame.intrinsics is None
             else scale_intrinsics(frame.intrinsics, (w, h), size))
     return frame._replace(bgr=bgr, depth=depth, intrinsics=intr)
-
-
-class CameraFramePublisher:
-    """Publishes frames as a live camera does: colour (bgr8), aligned depth (16UC1 mm) and
-    the colour CameraInfo, stamped when sent. The video driver and the player (a RealSense
-    recording chosen for replay) share it."""
-
-    def __init__(self, color_topic, depth_topic, info_topic,
-                 frame_id="camera_color_optical_frame"):
-        self.bridge, self.frame_id = CvBridge(), frame_id
-        self.color = rospy.Publisher(color_topic, Image, queue_size=2)
-        self.depth = rospy.Publisher(depth_topic, Image, queue_size=2)
-        self.info = rospy.Publisher(info_topic, CameraInfo, queue_size=2)
-        self.publishers = {"color": self.color, "depth": self.depth, "info": self.info}
-
-    def publish(self, frame):
-        stamp = rospy.Time.now()
-        cmsg = self.bridge.cv2_to_imgmsg(frame.bgr, "bgr8")
-        cmsg.header.stamp, cmsg.header.frame_id = stamp, self.frame_id
-        if frame.intrinsics is not None:
-            self.info.publish(camera_info_msg(frame.intrinsics, frame.bgr.shape[1],
-                                              frame.bgr.shape[0], stamp, self.frame_id))
-        if frame.depth is not None:
-            dmsg = self.bridge.cv2_to_imgmsg(depth_in_millimetres(frame.depth, frame.depth_scale),
-                                             "16UC1")
-            dmsg.header.stamp, dmsg.header.frame_id = stamp, self.frame_id
-            self.depth.publish(dmsg)
-        self.color.publish(cmsg)
-
-    def close(self):
-        for pub in self.publishers.values():
-            pub.unregister()
 
 
 # A looped clip is decoded once and replayed from memory up to this size (decoding a 1080p
@@ -137,3 +82,53 @@ def play(source, publish, fps=None, stop=lambda: False):
         publish(frame)
         n += 1
     return n
+
+
+def publish_frame(camera, frame):
+    """A source frame on the camera's topics, stamped now (like a live camera's frame)."""
+    depth = (None if frame.depth is None
+             else depth_in_millimetres(frame.depth, frame.depth_scale))
+    camera.publish(frame.bgr, depth, frame.intrinsics)
+
+
+def run(camera, path, fps=None, loop=False, max_frames=None, width=0, color_topic=None,
+        depth_topic=None):
+    """Play `path` on `camera` (a CameraPublisher) until done or shutdown; the exit status.
+
+    Looping plays from the frames kept in memory when they fit (FrameCache), else from the
+    file again.
+    """
+    total = 0
+    cache = None
+    while not rospy.is_shutdown():
+        if cache is not None and cache.usable:
+            total += play(cache, lambda f: publish_frame(camera, f), fps, rospy.is_shutdown)
+            continue
+        try:
+            source = open_recording(path, fps=fps, max_frames=max_frames,
+                                    color_topic=color_topic, depth_topic=depth_topic)
+        except SourceError as exc:
+            rospy.logfatal(f"video_driver: {exc}")
+            return 1
+        with source:
+            if total == 0:
+                mode = "depth" if source.has_depth else "no depth: world landmarks"
+                rospy.loginfo(f"video_driver: playing {source.describe()} ({mode})"
+                              + (f", scaled to {width} px wide" if width else ""))
+            if loop and cache is None:
+                cache = FrameCache(source.fps)
+            keep = cache.keep if cache is not None and not cache.full else (lambda f: None)
+
+            def resized(frame):
+                frame = resize_frame(frame, width)
+                keep(frame)
+                publish_frame(camera, frame)
+            try:
+                total += play(source, resized, fps, rospy.is_shutdown)
+            except SourceError as exc:
+                rospy.logerr(f"video_driver: {exc}")
+                return 1
+        if not loop:
+            break
+    rospy.loginfo(f"video_driver: finished {path} ({total} frames)")
+    return 0
