@@ -188,7 +188,7 @@ def plain_bag(path, depth_size=(270, 480)):
     from cv_bridge import CvBridge
     from sensor_msgs.msg import CameraInfo
     from peppertrace.core.depth import Intrinsics
-    from peppertrace.ros.video_driver import camera_info_msg
+    from peppertrace.ros.camera_publisher import camera_info_msg
     bridge = CvBridge()
     cap = cv2.VideoCapture(str(VIDEO))
     with rosbag.Bag(str(path), "w") as bag:
