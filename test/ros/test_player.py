@@ -212,27 +212,30 @@ def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
 def test_a_realsense_recording_is_refused_while_a_live_camera_publishes(roscore, rospy_node,
                                                                        tmp_path):
     import subprocess
+    from peppertrace.ros.player import _system_state
     from peppertrace.ros.realsense_bag_writer import write_realsense_bag
     path = tmp_path / "data" / "take.bag"
     path.parent.mkdir(parents=True)
     write_realsense_bag(path, [np.zeros((24, 32, 3), np.uint8)] * 2,
                         [np.full((24, 32), 2000, np.uint16)] * 2, fps=10)
     camera = subprocess.Popen(["rostopic", "pub", "-r", "1", "/camera/color/image_raw",
-                               "sensor_msgs/Image", "{}"], env=roscore,
+                               "sensor_msgs/Image", "{}", "__name:=live_camera"], env=roscore,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     player, _ = make_player(tmp_path)
+
+    def publishers():
+        return dict(_system_state()[0]).get("/camera/color/image_raw", [])
     try:
-        from peppertrace.ros.player import _system_state
         deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and "/camera/color/image_raw" not in dict(
-                _system_state()[0]):
+        while time.monotonic() < deadline and "/live_camera" not in publishers():
             time.sleep(0.1)
-        with pytest.raises(InterfaceError, match="already publishes /camera/color/image_raw"):
+        with pytest.raises(InterfaceError, match="/live_camera already publishes "
+                                                 "/camera/color/image_raw"):
             player.resolve(str(path))
         # A camera killed outright stays registered at the master: it no longer counts.
         camera.kill()
         camera.wait(10)
-        assert "/camera/color/image_raw" in dict(_system_state()[0])
+        assert "/live_camera" in publishers()
         assert player.resolve(str(path)).camera_recording
     finally:
         camera.kill()
