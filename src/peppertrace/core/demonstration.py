@@ -9,7 +9,7 @@ so it is taken right after the current transition.
 from pathlib import Path
 
 from .interfaces import InterfaceError
-from .statechart.engine import Statechart
+from .statechart.engine import Statechart, describe_command
 from .statechart.loader import load_chart
 
 ROBOT, LOGGER, PLAYER, SKELETAL, RECORDER = (
@@ -86,7 +86,7 @@ class DemonstrationModel:
         try:
             topics = self.logger.set_topics(list(selection))
         except InterfaceError as exc:
-            self.error(LOGGER, str(exc))
+            self.error(LOGGER, f"RECORD refused: {exc}")
             return
         self.info(LOGGER, f"Set data to record: {', '.join(topics)}")
         if self.in_state("Logger_Recording"):
@@ -131,9 +131,10 @@ class DemonstrationModel:
         try:
             removed = self.library.delete(name)
         except (InterfaceError, ValueError) as exc:
-            self.error(LOGGER, str(exc))
+            self.error(LOGGER, f"{describe_command('DELETE_DEMO', {'name': name})} refused: {exc}")
             return
-        self.info(LOGGER, f"Deleted demo '{name}' ({len(removed)} files)")
+        self.info(LOGGER, f"Deleted demo '{name}': {len(removed)} files moved into the "
+                          "library's trash (data_dir/.trash/), where they can be taken back")
         self.display.demos(self.library.list())
 
     def rename_demo_files(self, old=None, new=None, probe=False, **_):
@@ -142,7 +143,8 @@ class DemonstrationModel:
         try:
             self.library.rename(old, new)
         except (InterfaceError, ValueError) as exc:
-            self.error(LOGGER, str(exc))
+            self.error(LOGGER, f"{describe_command('RENAME_DEMO', {'old': old, 'new': new})} "
+                               f"refused: {exc}")
             return
         self.info(LOGGER, f"Renamed demo '{old}' to '{new}'")
         self.display.demos(self.library.list())
