@@ -25,8 +25,10 @@ FrameResult.tracked = property(lambda self: self.step.command is not None)
 class SkeletalPipeline:
     """MediaPipe + lifting + ArmPipeline, configured by a checked skeletal config dict."""
 
-    def __init__(self, cfg, estimator=None, adaptive_threads=False):
+    def __init__(self, cfg, estimator=None, adaptive_threads=False, warn=None):
         self.cfg = cfg
+        # Told once per demonstration when the filter falls back (ArmPipeline.notice).
+        self.warn = warn
         # adaptive_threads (the live node): with inference_threads null, fall back to one
         # thread while the cores are busy (pose.ThreadChooser).
         self.estimator = estimator or PoseEstimator(
@@ -37,6 +39,7 @@ class SkeletalPipeline:
         self.filter_name = cfg["filter"]
         self.arms = None
         self.rate_hz = None
+        self.pose = None
         # Seconds the last frame spent in MediaPipe (for the node's timing report).
         self.last_inference_s = 0.0
         # Check the filter name now, not at the first person in front of the camera.
@@ -45,11 +48,16 @@ class SkeletalPipeline:
     def _new_arms(self, rate_hz):
         self.arms = ArmPipeline(self.filter_name, rate_hz, self.cfg["filter_params"],
                                 self.cfg["speed_fraction"])
+        self.arms.seed(self.pose)
+        if self.arms.notice and self.warn is not None:
+            self.warn(self.arms.notice)
         return self.arms
 
-    def reset(self, rate_hz=None):
-        """A new stream: the filter is rebuilt for ``rate_hz`` at the next frame."""
+    def reset(self, rate_hz=None, pose=None):
+        """A new stream: the filter is rebuilt for ``rate_hz`` at the next frame, and the
+        safety stage starts from the robot's measured ``pose`` (if known)."""
         self.rate_hz = rate_hz
+        self.pose = pose
         self.arms = None
 
     def filter_names(self):

@@ -1,5 +1,5 @@
-"""The player's guard for replaying a camera recording on the camera topics: no live camera
-may publish there (two sources of frames would interleave)."""
+"""The player's replay of a camera recording (a RealSense .bag) on the camera topics, and its
+guard: no live camera may publish there (two sources of frames would interleave)."""
 import xmlrpc.client
 
 import rospy
@@ -37,3 +37,21 @@ def _alive(node):
             return proxy.getPid(rospy.get_name())[0] == 1
     except Exception:  # noqa: BLE001 -- no answer of any kind: not a live camera
         return False
+
+
+def play_camera_recording(path, roles, stopped, wait_for_subscribers, say):
+    """Publish the recording's frames on the camera roles' topics at their pace (until
+    ``stopped()``), as the video driver does; returns the frames played."""
+    from peppertrace.ros.camera_publisher import CameraPublisher
+    from peppertrace.ros.realsense_bag import open_recording
+    from peppertrace.ros.video_driver import play, publish_frame
+    with open_recording(path) as source:
+        camera = CameraPublisher(roles["color"], roles["depth"], roles["color_info"])
+        say(f"playing the camera recording {source.describe()} on {roles['color']}")
+        pubs = {"color": camera.color, "depth": camera.depth, "info": camera.info}
+        try:
+            wait_for_subscribers(pubs)
+            return play(source, lambda f: publish_frame(camera, f), stop=stopped)
+        finally:
+            for pub in pubs.values():
+                pub.unregister()

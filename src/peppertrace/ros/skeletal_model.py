@@ -52,7 +52,8 @@ class SkeletalModelNode:
     def __init__(self, cfg, pipeline=None):
         from peppertrace.io.skeletal import SkeletalPipeline  # MediaPipe: slow import, after config checks
         self.cfg = cfg
-        self.pipeline = pipeline or SkeletalPipeline(cfg, adaptive_threads=True)
+        self.pipeline = pipeline or SkeletalPipeline(cfg, adaptive_threads=True,
+                                                     warn=lambda text: self.log("WARN", text))
         self.valid_filters = self.pipeline.filter_names()
         self._cond = threading.Condition()
         self._slot = None
@@ -71,7 +72,7 @@ class SkeletalModelNode:
         self.stats = self.frames.counts
         self._info_intrinsics = None
         self._info_size = None
-        self.output = ArmCommandMessages(cfg)
+        self.output = ArmCommandMessages(cfg, live=True)
         self._started = time.monotonic()
 
         c = cfg
@@ -174,7 +175,7 @@ class SkeletalModelNode:
             self._pending_filter = name
 
     def _on_enable(self, req):
-        with self._cond:
+        with self._camera_lock, self._cond:   # atomic with the worker's check and publish
             changed = self._enabled != bool(req.data)
             self._enabled = bool(req.data)
             self._slot = None
@@ -201,16 +202,16 @@ class SkeletalModelNode:
                 item, self._slot = self._slot, None
                 reset, self._pending_reset = self._pending_reset, False
                 new_filter, self._pending_filter = self._pending_filter, None
-            if reset:
-                self.pipeline.reset(self.frame_rate() or 15.0)
-                self.watch.person = None
-            if new_filter:
-                try:
-                    self.pipeline.set_filter(new_filter)
-                    self.log("INFO", f"filter set to {new_filter}")
-                except ValueError as exc:
-                    self.log("ERROR", f"{exc}")
-            try:
+            try:   # nothing here may stop the worker: a reset or a frame that fails is told
+                if reset:   # a new demonstration starts from where the arms are
+                    self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
+                    self.watch.person = None
+                if new_filter:
+                    try:
+                        self.pipeline.set_filter(new_filter)
+                        self.log("INFO", f"filter set to {new_filter}")
+                    except ValueError as exc:
+                        self.log("ERROR", f"{exc}")
                 self._process(*item)
             except Exception as exc:  # one bad frame must never stop the node
                 self.report_once(f"error:{type(exc).__name__}", f"frame failed: {exc!r}")
@@ -235,8 +236,8 @@ class SkeletalModelNode:
                                  f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
 
     def _stale(self, arrived):
-        """core.camera_session.CameraWatch.stale, counted. Call with _camera_lock held."""
-        if not self.watch.stale(arrived, time.monotonic()):
+        """CameraWatch.stale, counted; also a frame done after a disable. Hold _camera_lock."""
+        if self._enabled and not self.watch.stale(arrived, time.monotonic()):
             return False
         self.stats["stale"] += 1
         return True
