@@ -11,6 +11,7 @@ from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QGridLayout, QGroupBox, QH
 
 from peppertrace.gui import model
 from peppertrace.gui.plots import JointPlots
+from peppertrace.gui.recording_details import RecordingDetails
 from peppertrace.gui.recordings import RecordingsPanel
 from peppertrace.gui.stick_figure import StickFigure
 from peppertrace.gui.widgets import FeedView, LogView, StatusLight
@@ -207,7 +208,7 @@ def middle_column(w):
 
 
 def right_column(w):
-    """Live plots over the recordings library."""
+    """Live plots over the recordings library and the selected recording's details."""
     w.plots = JointPlots(w.config["plot_window_s"], w.config["limit_margin_rad"])
     w.library = RecordingsPanel()
     w.library.setObjectName("library")
@@ -230,11 +231,14 @@ def right_column(w):
         w._gated.append((push, command, text, extra))
     library_box = QGroupBox("Recordings")
     QVBoxLayout(library_box).addWidget(w.library)
+    w.details = RecordingDetails()
+    w.details.setObjectName("recording_details")
+    details_box = QGroupBox("Selected recording: quality and export")
+    QVBoxLayout(details_box).addWidget(w.details)
     right = QSplitter(Qt.Vertical)
-    right.addWidget(w.plots)
-    right.addWidget(library_box)
-    right.setStretchFactor(0, 3)
-    right.setStretchFactor(1, 1)
+    for part, stretch in ((w.plots, 5), (library_box, 2), (details_box, 2)):
+        right.addWidget(part)
+        right.setStretchFactor(right.count() - 1, stretch)
     h = w.height()
-    right.setSizes([int(h * 0.72), int(h * 0.28)])
+    right.setSizes([int(h * 0.54), int(h * 0.23), int(h * 0.23)])
     return right

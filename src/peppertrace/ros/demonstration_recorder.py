@@ -6,11 +6,10 @@ that fires triggers, so the machine is never entered twice at once.
 from pathlib import Path
 
 import rospy
-import yaml
 from std_msgs.msg import String
 
 from peppertrace.core import commands, recorder_config
-from peppertrace.core.config import ConfigError
+from peppertrace.core.config import ConfigError, read_yaml_file
 from peppertrace.core.demonstration import DemonstrationModel
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.paths import demonstration_chart
@@ -36,7 +35,8 @@ class DemonstrationRecorder:
                                              cfg["demos_topic"])
         show = self.display.show
         self.logger = RosbagDataLogger(dl["data_dir"], dl["demo_name"], dl["topics_list"],
-                                       dl["topics"], display=show)
+                                       dl["topics"], display=show,
+                                       max_topics=dl["max_record_topics"])
         # Replaying these would act on the recorder itself (its commands, its own outputs).
         own = [cfg[k] for k in ("gui_commands_topic", "gui_system_logs_topic", "state_topic",
                                 "demos_topic", "skeletal_model_events_topic")]
@@ -51,7 +51,7 @@ class DemonstrationRecorder:
                                                cfg["color_image_topic"],
                                                cfg["skeletal_model_events_topic"],
                                                frame_timeout_s=cfg["frame_timeout_s"])
-        self.library = RosRecordingsLibrary(dl["data_dir"])
+        self.library = RosRecordingsLibrary(dl["data_dir"], dl["purge_trash_days"], display=show)
         self.chart = DemonstrationModel.start(self.robot, self.logger, self.player,
                                               self.skeletal, self.display, library=self.library,
                                               path=demonstration_chart())
@@ -62,13 +62,10 @@ class DemonstrationRecorder:
 
     def _robot_config(self, config_path):
         path = Path(config_path).parent / self.cfg["robot_config"]
-        try:
-            values = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except OSError as exc:
-            raise ConfigError(f"{path}: cannot read the robot configuration ({exc.strerror}): "
-                              "set robot_config to a file next to this one") from None
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{path}: not valid YAML ({exc}): fix the syntax") from None
+        values = read_yaml_file(path, "robot configuration (robot_config)") or {}
+        if not isinstance(values, dict):
+            raise ConfigError(f"{path}: the robot configuration must be a mapping of key: "
+                              "value pairs")
         if self.cfg["robot"]:
             values["robot"] = self.cfg["robot"]
         iface = rospy.get_param("~network_interface", "")
@@ -83,6 +80,11 @@ class DemonstrationRecorder:
         except commands.CommandError as exc:
             self.display.show("ERROR", RECORDER, str(exc))
             return
+        except Exception as exc:  # noqa: BLE001 -- no command may end the node
+            shown = commands.describe(text)
+            self.display.show("ERROR", RECORDER, f"command '{shown}' was not understood and "
+                              f"not done ({type(exc).__name__}: {str(exc)[:200]})")
+            return
         if cmd.name == "FILTER":
             return   # the skeletal model takes FILTER itself and reports the result
         self.chart.post(cmd.trigger, **cmd.args)
@@ -91,11 +93,20 @@ class DemonstrationRecorder:
         for handler in self.inputs:
             handler.start()
         rate_s = 0.05
+        told = None
         try:
             while not rospy.is_shutdown():
-                self.chart.drain(timeout=rate_s)
-                # Guards read the world (frames arriving, replay state): publish when they change.
-                self.display.state_changed(self.snapshot())
+                try:
+                    # The chart refuses what fails in it; this only catches the loop's own parts.
+                    self.chart.drain(timeout=rate_s)
+                    # Guards read the world (frames arriving, replay state): publish changes.
+                    self.display.state_changed(self.snapshot())
+                    told = None
+                except Exception as exc:  # noqa: BLE001 -- the node outlives every failure
+                    if str(exc) != told:
+                        told = str(exc)
+                        rospy.logerr(f"[{RECORDER}] {type(exc).__name__}: {exc}")
+                    rospy.sleep(rate_s)
         finally:
             self.close()
 
