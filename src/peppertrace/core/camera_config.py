@@ -33,6 +33,10 @@ VIDEO_DRIVER = {
               _frame_width),
     "wait_s": (float, 10.0, "seconds to wait for a subscriber before playing", non_negative),
     "frame_id": (str, FRAME_ID, "frame_id of the published images"),
+    "bag_color_topic": (str, "", "a plain ROS 1 bag's colour sensor_msgs/Image topic (a "
+                                 "RealSense .bag needs none)"),
+    "bag_depth_topic": (str, "", "that bag's depth topic, aligned to colour (16UC1 mm or "
+                                 "32FC1 m)"),
     **_TOPICS,
 }
 

@@ -24,9 +24,10 @@ SIM_STICK_FIGURE = "/pepper_sim/stick_figure"
 
 # (name, type, who publishes) for the documentation.
 CONTRACT = (
-    (COLOR_IMAGE, "sensor_msgs/Image", "camera / video driver"),
-    (CAMERA_INFO, "sensor_msgs/CameraInfo", "camera / video driver"),
-    (DEPTH_IMAGE, "sensor_msgs/Image (16UC1 mm or 32FC1 m)", "camera / video driver"),
+    (COLOR_IMAGE, "sensor_msgs/Image", "camera / video driver / replay of a RealSense .bag"),
+    (CAMERA_INFO, "sensor_msgs/CameraInfo", "camera / video driver / replay of a RealSense .bag"),
+    (DEPTH_IMAGE, "sensor_msgs/Image (16UC1 mm or 32FC1 m)",
+     "camera / video driver / replay of a RealSense .bag"),
     (LEFT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (RIGHT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (JOINT_ANGLES, "sensor_msgs/JointState (the ten commanded angles)", "skeletal_model"),

@@ -122,8 +122,10 @@ def replay_box(w):
     grid = QGridLayout(replay)
     w.path_edit = QLineEdit()
     w.path_edit.setPlaceholderText(".bag path or demo name")
-    w.path_edit.setToolTip("A recording to replay: a .bag path or a demo's name")
-    w.browse_button = button(w, "BROWSE", "browse", f"Choose a .bag file in {c['data_dir']}")
+    w.path_edit.setToolTip("A recording to replay: a .bag path or a demo's name. A RealSense "
+                           "camera recording (.bag) plays as the camera")
+    w.browse_button = button(w, "BROWSE", "browse", f"Choose a .bag file in {c['data_dir']}: a "
+                             f"demonstration or a RealSense camera recording")
     w.browse_button.clicked.connect(w.browse)
     w.start_replay_button = button(w, "START", "start_replay", "Replay the recording on the robot",
                                    "START_REPLAY")

@@ -7,7 +7,10 @@ the file knows them, and ``t``: seconds since the first frame.
 
 - RealSense recordings (``.bag``; librealsense 2.56+ also writes ``.db3``) play through
   pyrealsense2 without a camera, not in real time (every frame is read, the caller paces),
-  with depth aligned to colour by ``rs.align``.
+  with depth aligned to colour by ``rs.align``. ROS 1 ``.bag`` files go to ``bag_opener``
+  when one is given: peppertrace.ros.realsense_bag.open_recording passes the one that looks
+  at the bag with rosbag first (pyrealsense2 crashes on some bags) and reads it with rosbag
+  where pyrealsense2 cannot; the offline command and the video driver open inputs that way.
 - ``.mp4/.avi/.mov/.mkv`` and folders of ``.png/.jpg`` have no depth: callers use MediaPipe's
   world landmarks ("world" mode).
 """
@@ -30,8 +33,11 @@ class SourceError(Exception):
     """A source that cannot be played; the message says why and what to do."""
 
 
-def open_source(path, fps=None, max_frames=None):
-    """Open a recording, video, image folder or single image; raises SourceError."""
+def open_source(path, fps=None, max_frames=None, bag_opener=None):
+    """Open a recording, video, image folder or single image; raises SourceError.
+
+    ``bag_opener(path, max_frames)``: what opens a ROS 1 ``.bag`` (default: pyrealsense2).
+    """
     p = Path(path)
     if not p.exists():
         raise SourceError(f"{path}: no such file or folder: check the path (a RealSense .bag, "
@@ -41,6 +47,8 @@ def open_source(path, fps=None, max_frames=None):
     ext = p.suffix.lower()
     if not os.access(p, os.R_OK):
         raise SourceError(f"{path}: not readable: check its permissions")
+    if ext == ".bag" and bag_opener is not None:
+        return bag_opener(p, max_frames)
     if ext in REALSENSE_EXTENSIONS:
         return RealSenseSource(p, max_frames)
     if ext in VIDEO_EXTENSIONS:
@@ -162,7 +170,8 @@ class RealSenseSource(_Source):
             self.profile = self.pipe.start(cfg)
         except RuntimeError as exc:
             raise SourceError(f"{path}: not a readable RealSense recording ({exc}): record one "
-                              f"with 'peppertrace camera record OUT.bag' or realsense-viewer") from exc
+                              f"with 'peppertrace camera record OUT.db3' or realsense-viewer"
+                              ) from exc
         self.playback = self.profile.get_device().as_playback()
         # Every frame, as fast as we read: the caller paces to the recorded times.
         self.playback.set_real_time(False)
@@ -181,11 +190,15 @@ class RealSenseSource(_Source):
         self.depth_scale = None
         self.align = None
         if self.has_depth:
-            self.depth_scale = float(self.profile.get_device().first_depth_sensor().get_depth_scale())
+            try:
+                self.depth_scale = float(
+                    self.profile.get_device().first_depth_sensor().get_depth_scale())
+            except RuntimeError:
+                self.depth_scale = None   # no depth sensor recorded: the frames' own units
             self.align = rs.align(rs.stream.color)
 
     def describe(self):
-        text = super().describe()
+        text = super().describe() + f", read by pyrealsense2 {self.rs.__version__}"
         if not self.has_depth:
             text += " (no depth stream in this recording: using MediaPipe world landmarks)"
         return text
@@ -220,13 +233,17 @@ class RealSenseSource(_Source):
             else:
                 raise SourceError(f"{self.path}: colour format {fmt} not supported: record rgb8, "
                                   f"bgr8 or yuyv")
-            depth = None
+            depth = scale = None
             if self.has_depth:
                 d = frames.get_depth_frame()
                 depth = np.asanyarray(d.get_data()).copy() if d else None
+                # Each frame's own units where it has them (librealsense 2.45+ records
+                # them in every frame; without a Depth Units option the sensor's is a guess).
+                units = d.get_units() if d else 0.0
+                scale = float(units) if units else self.depth_scale
             ts = c.get_timestamp() / 1000.0
             t0 = ts if t0 is None else t0
-            yield Frame(ts - t0, img, depth, self.depth_scale if depth is not None else None,
+            yield Frame(ts - t0, img, depth, scale if depth is not None else None,
                         self.intrinsics)
 
     def close(self):

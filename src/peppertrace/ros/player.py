@@ -7,6 +7,9 @@ command stream per arm. /joint_states itself is never republished: the robot own
 Every command to the robot goes through the one command rule (core.replay_safety); other
 JointTrajectory topics, the recorder's own commands and outputs are not republished
 (core.replay.topic_plan), and the log says which were skipped and why.
+A RealSense camera recording (an old ROS 1 .bag, e.g. chosen with the GUI's BROWSE) is played
+as the camera: colour, aligned depth and CameraInfo on the camera topics, at the recorded
+pace, so the skeletal model imitates it as it would the live camera.
 """
 import heapq
 import math
@@ -27,6 +30,8 @@ from peppertrace.core.replay import (ARMS, TRAJECTORY, Recording, arm_vectors, r
                                      topic_plan)
 from peppertrace.core.replay_safety import ReplaySafety
 from peppertrace.ros.bag_info import bag_summary
+from peppertrace.ros.camera_replay import check_no_live_camera, play_camera_recording
+from peppertrace.ros.realsense_bag import is_realsense_recording
 
 COMPONENT = "Player"
 
@@ -155,6 +160,11 @@ class BagPlayer(Player):
                 ends.append(info["end"])
         if not starts:
             raise InterfaceError(f"{name} holds no messages: choose another recording")
+        if len(paths) == 1 and is_realsense_recording(topics):
+            check_no_live_camera(self.roles["color"])
+            return Recording(paths=[str(paths[0])], topics=sorted(topics), commands_arms=False,
+                             duration=max(ends) - min(starts), name=name,
+                             camera_recording=True)
         arm_topics = {a: t for a, t in self.arm_topics.items() if types.get(t) == TRAJECTORY}
         command_topics = sorted(t for t in self.command_topics if types.get(t) == TRAJECTORY
                                 and t not in arm_topics.values())
@@ -201,8 +211,11 @@ class BagPlayer(Player):
     def _run(self, recording, drive_arms, q_now):
         bags = []
         try:
-            bags = [rosbag.Bag(p) for p in recording.paths]
-            finished = self._play(recording, bags, drive_arms, q_now)
+            if recording.camera_recording:
+                finished = self._play_camera(recording)
+            else:
+                bags = [rosbag.Bag(p) for p in recording.paths]
+                finished = self._play(recording, bags, drive_arms, q_now)
         except Exception as e:  # noqa: BLE001 -- the user must hear why, the node goes on
             self.display("ERROR", COMPONENT, f"replay of {recording.name} stopped: {e}: check "
                          "the bag with `rosbag info`")
@@ -300,6 +313,13 @@ class BagPlayer(Player):
             elif action == "publish":
                 pubs[topic].publish(msg)
         return True
+
+    def _play_camera(self, recording):
+        n = play_camera_recording(recording.paths[0], self.roles, self._stop.is_set,
+                                  self._wait_for_subscribers,
+                                  lambda text: self.display("INFO", COMPONENT, text))
+        self.display("INFO", COMPONENT, f"camera recording {recording.name}: {n} frames played")
+        return not self._stop.is_set()
 
     def _wait_for_subscribers(self, pubs):
         """Give subscribers that exist now the time to connect (as `rosbag play` waits)."""

@@ -8,14 +8,18 @@ stamped with the time they are published, like a live camera's.
 Parameters: ~path (required), ~fps (0: the recorded rate; image folders 15), ~loop (false),
 ~max_frames (0: all), ~width (0: as recorded; else frames are scaled to this width, keeping
 the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherwise),
-~color_topic, ~depth_topic, ~info_topic, ~frame_id.
+~color_topic, ~depth_topic, ~info_topic, ~frame_id (what it publishes on), ~bag_color_topic and
+~bag_depth_topic (a plain ROS 1 bag's colour and aligned depth Image topics; a RealSense .bag
+needs neither). Old RealSense .bag files play through pyrealsense2 or rosbag, whichever can
+read them (peppertrace.ros.realsense_bag); the log says which.
 """
 import time
 
 import rospy
 
 from ..core.depth import depth_in_millimetres, scale_intrinsics
-from ..io.sources import SourceError, open_source
+from ..io.sources import SourceError
+from .realsense_bag import open_recording
 
 
 def resize_frame(frame, width):
@@ -87,7 +91,8 @@ def publish_frame(camera, frame):
     camera.publish(frame.bgr, depth, frame.intrinsics)
 
 
-def run(camera, path, fps=None, loop=False, max_frames=None, width=0):
+def run(camera, path, fps=None, loop=False, max_frames=None, width=0, color_topic=None,
+        depth_topic=None):
     """Play `path` on `camera` (a CameraPublisher) until done or shutdown; the exit status.
 
     Looping plays from the frames kept in memory when they fit (FrameCache), else from the
@@ -100,7 +105,8 @@ def run(camera, path, fps=None, loop=False, max_frames=None, width=0):
             total += play(cache, lambda f: publish_frame(camera, f), fps, rospy.is_shutdown)
             continue
         try:
-            source = open_source(path, fps=fps, max_frames=max_frames)
+            source = open_recording(path, fps=fps, max_frames=max_frames,
+                                    color_topic=color_topic, depth_topic=depth_topic)
         except SourceError as exc:
             rospy.logfatal(f"video_driver: {exc}")
             return 1
