@@ -24,6 +24,7 @@ class Recording:
     arm_topics: dict = field(default_factory=dict)   # arm -> recorded command topic
     from_joint_states: bool = False                  # arms driven from recorded /joint_states
     command_topics: list = field(default_factory=list)  # more robot command topics (checked)
+    camera_recording: bool = False                   # a RealSense .bag: frames on camera topics
 
     @property
     def path(self):
