@@ -16,6 +16,7 @@
   <arg name="script" default="$(find peppertrace)/config/demo_script.yaml"/>
   <arg name="result" default=""/>   <!-- demo_script writes its outcome (JSON) here -->
   <arg name="record_s" default=""/>   <!-- overrides the script's record_s -->
+  <arg name="gui_report" default=""/>   <!-- with gui:=true: the GUI's JSON of what it shows -->
   <!-- robot:=naoqi robot_ip:=127.0.0.1 robot_port:=<port>: through a NAOqi face (or robot)
        instead of CONNECT,sim; make demo with the option robot naoqi (README) starts the face. -->
   <arg name="robot" default="sim"/>
@@ -48,5 +49,6 @@
     <arg name="robot_ip" value="$(arg robot_ip)"/>
     <arg name="robot_port" value="$(arg robot_port)"/>
     <arg name="data_dir" value="$(arg data_dir)"/>
+    <arg name="report" value="$(arg gui_report)"/>
   </include>
 </launch>
