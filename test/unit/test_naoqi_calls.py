@@ -157,6 +157,22 @@ def test_face_arm_without_stiffness_does_not_move_and_limits_hold(robot):
     assert motion.getLimits("LWristYaw")[0][2] == MAX_VELOCITY["LWristYaw"]
 
 
+def test_face_judges_a_timed_trajectory_pose_by_pose_not_against_the_pose_it_has_now(robot):
+    """A key pair (elbow yaw out of the collision zone, roll past 78 deg) is a legal pose, even
+    while the arm's yaw is still inside the zone's yaw range: nothing may be clamped."""
+    motion = services(robot)["ALMotion"]
+    motion.wakeUp()
+    motion.angleInterpolation(["LElbowYaw", "LElbowRoll"], [[-1.3], [-0.5]], [[0.4], [0.4]], True)
+    assert robot.clamped == 0
+    names = ["LElbowYaw", "LElbowRoll"]
+    motion.angleInterpolation(names, [[-0.9, -0.4], [-1.2, -1.5]], [[0.3, 0.6], [0.3, 0.6]], True)
+    assert robot.clamped == 0
+    assert motion.getAngles(names, True) == [pytest.approx(-0.4), pytest.approx(-1.5)]
+    # A key that is itself in the zone is still clamped.
+    motion.angleInterpolation(names, [[-1.3], [-1.5]], [[0.6], [0.6]], True)
+    assert robot.clamped == 1
+
+
 def test_face_disabling_life_puts_the_robot_to_rest(robot):
     s = services(robot)
     s["ALMotion"].wakeUp()

@@ -132,14 +132,22 @@ class SimPepper:
         """Move joints along {name: [(t_from_now, angle)]}; returns when the last one ends."""
         now = self.clock()
         end = now
+        # One arm's joints with the same key times move as one trajectory, so the controller
+        # judges the collision limit on whole poses (elbow yaw and roll of the same moment).
+        groups = {}
         with self.lock:
             for name, points in per_joint.items():
                 if self.stiffness.get(name, 0.0) <= 0.0:
                     self.ignored += 1
                     continue
                 self._generation[name] += 1
-                self.ctl.accept([name], [(t, [a]) for t, a in points], now, start=now)
-                end = max(end, now + points[-1][0])
+                arm = name in LEFT_ARM_JOINTS
+                groups.setdefault((arm, tuple(t for t, _ in points)), []).append(name)
+            for (_, times), names in groups.items():
+                angles = [[a for _, a in per_joint[n]] for n in names]
+                self.ctl.accept(names, [(t, [a[k] for a in angles]) for k, t in enumerate(times)],
+                                now, start=now)
+                end = max(end, now + times[-1])
         return end, {n: self._generation[n] for n in per_joint if n in self._generation}
 
     def wait(self, end, generations):
@@ -234,8 +242,8 @@ class ALMotion(_Service):
         names = _names(names)
         angle_lists = _key_lists(angleLists, len(names), "angle lists")
         time_lists = _key_lists(timeLists, len(names), "time lists")
-        per_joint = {}
         now = dict(zip(names, self.robot.angles(names)))
+        keys = {}
         for name, angles, times in zip(names, angle_lists, time_lists):
             angles = angles if isinstance(angles, list) else [angles]
             times = times if isinstance(times, list) else [times]
@@ -251,10 +259,27 @@ class ALMotion(_Service):
                                    "increase")
             if not isAbsolute:
                 angles = [now[name] + float(a) for a in angles]
+            keys[name] = (times, [float(a) for a in angles])
+        self.robot.wait(*self.robot.plan(self._safe_keys(keys)))
+
+    def _safe_keys(self, keys):
+        """{name: [(t, safe angle)]}. Keys at the same times are one pose and are clamped
+        together, as the arm reaches them: clamping an elbow roll key against the elbow yaw
+        the arm has now, not the yaw it is given for that moment, would invent collisions."""
+        times = {tuple(t) for t, _ in keys.values()}
+        if len(times) == 1:
+            shared = list(next(iter(times)))
+            names = list(keys)
+            poses = [self.robot._safe_targets(names, [keys[n][1][k] for n in names])
+                     for k in range(len(shared))]
+            return {n: [(t, pose[n]) for t, pose in zip(shared, poses)]
+                    for n in names if all(n in pose for pose in poses)}
+        per_joint = {}
+        for name, (times, angles) in keys.items():
             safe = [self.robot._safe_targets([name], [a]).get(name) for a in angles]
             if None not in safe:
                 per_joint[name] = list(zip(times, safe))
-        self.robot.wait(*self.robot.plan(per_joint))
+        return per_joint
 
     def angleInterpolationWithSpeed(self, names, targetAngles, maxSpeedFraction):
         names = _names(names)

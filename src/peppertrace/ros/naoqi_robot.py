@@ -291,6 +291,11 @@ class NaoqiRobotHandler(RobotHandler):
         if motion is not None and self._measured:
             try:   # the arms stop where they are, then the prepare steps are undone
                 arms = self._get_angles(self.section["call_timeout_s"])[:len(ARM_JOINTS)]
+                # The measured pose can sit on a limit or the collision zone's edge; the hold is
+                # a command like any other, so it goes out clamped by the one rule.
+                rule = self._rule or CommandRule(self.section["speed_fraction"])
+                held = rule.clamp(dict(zip(ARM_JOINTS, arms)), {})
+                arms = [held[n] for n in ARM_JOINTS]
                 call(motion, "setAngles", list(ARM_JOINTS), arms, MIN_FRACTION * 10,
                      timeout=self.section["call_timeout_s"])
             except (RuntimeError, TimeoutError) as exc:
