@@ -101,3 +101,38 @@ def test_each_arm_in_its_own_message_still_counts_one_command():
     assert q["clamped_commands"] == 1
     assert q["tracked_share"] == pytest.approx(1.0)
     assert q["tracked_share_per_arm"] == {"left": 1.0, "right": 1.0}
+
+
+def test_commands_are_counted_by_their_stamp_when_the_arms_arrive_apart(tmp_path):
+    """A recorder stamps each arm's message on receipt; under load the two arms of one command
+    arrive far apart and a corner waypoint adds a point to one arm only. The skeletal model
+    stamps both arms' messages of a command with its camera frame, so the stamps count them."""
+    import rosbag
+    import rospy
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    from peppertrace.core.pepper import LEFT_ARM_JOINTS, REST_POSTURE, RIGHT_ARM_JOINTS
+    from peppertrace.ros.gesture_source import motion_of_paths
+
+    def message(names, stamp, points):
+        msg = JointTrajectory(joint_names=list(names))
+        msg.header.stamp = rospy.Time.from_sec(stamp)
+        for k in range(points):
+            msg.points.append(JointTrajectoryPoint(
+                positions=[REST_POSTURE[n] for n in names],
+                time_from_start=rospy.Duration.from_sec(0.05 * (k + 1))))
+        return msg
+
+    path = tmp_path / "arms.bag"
+    with rosbag.Bag(str(path), "w") as bag:
+        for k in range(10):
+            frame = 100.0 + k / 30
+            received = 200.0 + k / 30
+            bag.write("/left", message(LEFT_ARM_JOINTS, frame, 2 if k == 4 else 1),
+                      rospy.Time.from_sec(received))
+            if k < 9:    # the stop cut the last command's right arm
+                bag.write("/right", message(RIGHT_ARM_JOINTS, frame, 1),
+                          rospy.Time.from_sec(received + (0.03 if k % 2 else 0.001)))
+    motion, _ = motion_of_paths([path])
+    assert motion.commands == 10
+    assert quality(motion, 0.5)["commands"] == 10

@@ -41,6 +41,9 @@ class Motion:
     clamped: int = 0
     refused: int = 0
     ignored: tuple = ()
+    # How many commands the source holds, where it can tell exactly (the skeletal model stamps
+    # both arms' messages of one command with its camera frame's stamp); None: count by time.
+    commands: int = None
 
     @property
     def names(self):

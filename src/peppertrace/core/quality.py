@@ -184,7 +184,7 @@ def quality(motion, speed_fraction, frames=None):
                      else float(np.mean(at))}
     return {
         "duration_s": float(duration),
-        "commands": int(len(times)),
+        "commands": int(len(times) if motion.commands is None else motion.commands),
         "tracked_share": float(overall),
         "tracked_share_per_arm": {a: float(v) for a, v in per_arm.items()},
         "tracked_share_method": method,

@@ -76,10 +76,12 @@ def _offline_frames(bag):
 
 
 def read_samples(paths):
-    """[(time, joint names, positions)] of every JointTrajectory point in the bags."""
+    """[(time, joint names, positions)] of every JointTrajectory point in the bags, the
+    command topics, and the number of commands: distinct header stamps, or None where a
+    message has none (then a command is told by time)."""
     import rosbag
 
-    samples, topics = [], []
+    samples, topics, stamps = [], [], set()
     for p in paths:
         try:
             with rosbag.Bag(str(p)) as bag:
@@ -90,6 +92,12 @@ def read_samples(paths):
                     continue
                 for _, msg, stamp in bag.read_messages(topics=wanted):
                     samples += _points(msg, stamp.to_sec())
+                    if stamps is not None and msg.points:
+                        sent = msg.header.stamp.to_nsec()
+                        if sent:
+                            stamps.add(sent)
+                        else:
+                            stamps = None
         except Exception as exc:  # noqa: BLE001 -- any rosbag failure means unreadable
             raise SourceError(f"cannot read {p} ({type(exc).__name__}: {exc}): is it a "
                               "complete bag? try `rosbag reindex` on it") from None
@@ -97,7 +105,7 @@ def read_samples(paths):
         raise SourceError(f"{', '.join(str(p) for p in paths)}: no arm commands (no "
                           "trajectory_msgs/JointTrajectory message): export a recording made "
                           "with estimated_angles, or peppertrace offline's trajectory.bag")
-    return samples, sorted(set(topics))
+    return samples, sorted(set(topics)), (len(stamps) if stamps is not None else None)
 
 
 def _points(msg, t):
@@ -111,8 +119,10 @@ def _points(msg, t):
 
 def motion_of_paths(paths):
     """(core.gesture.Motion, command topics) of the commands in these bags."""
-    samples, topics = read_samples(paths)
-    return motion_from_samples(samples), topics
+    samples, topics, commands = read_samples(paths)
+    motion = motion_from_samples(samples)
+    motion.commands = commands
+    return motion, topics
 
 
 def load_motion(source, data_dir):
