@@ -13,6 +13,7 @@ import os
 
 import rospy
 
+from peppertrace.core import camera_config
 from peppertrace.paths import config_dir
 
 ALL_PRIVATE = object()   # every private parameter, for a node configured through rosparam load
@@ -70,3 +71,12 @@ def param_before_init(name, default):
         return master.getParam(resolve_name(f"~{name}", caller_id=caller))
     except Exception:  # noqa: BLE001 - unset parameter or no master: the default
         return default
+
+
+def camera_params(schema, who):
+    """A camera node's private parameters, every one checked against its schema
+    (core.camera_config): ConfigError names `who` and the parameter."""
+    _, p = node_config(lambda _: camera_config.params(schema, {}, "defaults"),
+                       overrides=ALL_PRIVATE, apply=lambda _cfg, given, source:
+                       camera_config.params(schema, given, f"{who}: {source}"))
+    return p

@@ -25,9 +25,7 @@ SCHEMA = camera_config.STUB_CAMERA
 def main():
     rospy.init_node("stub_camera")
     try:
-        _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
-                                  overrides=params.ALL_PRIVATE, apply=lambda _cfg, given, source:
-                                  camera_config.params(SCHEMA, given, f"stub camera: {source}"))
+        p = params.camera_params(SCHEMA, "stub camera")
     except ConfigError as exc:
         rospy.logfatal(str(exc))
         return 1

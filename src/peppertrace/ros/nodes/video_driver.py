@@ -17,9 +17,7 @@ SCHEMA = camera_config.VIDEO_DRIVER
 def main():
     rospy.init_node("video_driver")
     try:
-        _, p = params.node_config(lambda _: camera_config.params(SCHEMA, {}, "defaults"),
-                                  overrides=params.ALL_PRIVATE, apply=lambda _cfg, given, source:
-                                  camera_config.params(SCHEMA, given, f"video_driver: {source}"))
+        p = params.camera_params(SCHEMA, "video_driver")
     except ConfigError as exc:
         rospy.logfatal(str(exc))
         return 1
