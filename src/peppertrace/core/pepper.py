@@ -75,6 +75,22 @@ ARM_COMMAND_TOPICS = MappingProxyType({
     "right": topics.RIGHT_ARM_COMMAND,
 })
 
+HEAD_JOINTS = ("HeadYaw", "HeadPitch")
+HAND_JOINTS = ("LHand", "RHand")
+# The order of every imitated-joint vector once head and hands are imitated (angles.csv
+# columns: the arm joints first, as before, then these).
+IMITATED_JOINTS = ARM_JOINTS + HEAD_JOINTS + HAND_JOINTS
+
+# One controller a part of the body: each is tracked, commanded and held on its own
+# (pepper_dcm's controllers, FACTS.md section 6).
+JOINT_GROUPS = MappingProxyType({
+    "left_arm": (LEFT_ARM_JOINTS, topics.LEFT_ARM_COMMAND),
+    "right_arm": (RIGHT_ARM_JOINTS, topics.RIGHT_ARM_COMMAND),
+    "head": (HEAD_JOINTS, topics.HEAD_COMMAND),
+    "left_hand": (("LHand",), topics.LEFT_HAND_COMMAND),
+    "right_hand": (("RHand",), topics.RIGHT_HAND_COMMAND),
+})
+
 # --- kinematics ---------------------------------------------------------------------------
 # Offsets from pepper_description (FACTS.md section 1), left arm; the right mirrors y.
 # qibullet's URDF puts the shoulders at z 0.22582 (another torso origin): directions agree.

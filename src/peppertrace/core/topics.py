@@ -9,6 +9,9 @@ CAMERA_INFO = "/camera/color/camera_info"
 DEPTH_IMAGE = "/camera/aligned_depth_to_color/image_raw"
 LEFT_ARM_COMMAND = "/pepper_dcm/LeftArm_controller/command"
 RIGHT_ARM_COMMAND = "/pepper_dcm/RightArm_controller/command"
+HEAD_COMMAND = "/pepper_dcm/Head_controller/command"
+LEFT_HAND_COMMAND = "/pepper_dcm/LeftHand_controller/command"
+RIGHT_HAND_COMMAND = "/pepper_dcm/RightHand_controller/command"
 JOINT_ANGLES = "/peppertrace/joint_angles"
 JOINT_STATES = "/joint_states"
 SKELETON_FEED = "/mediapipe/image_feed"
@@ -39,6 +42,11 @@ CONTRACT = (
      "camera / video driver / replay of a RealSense .bag"),
     (LEFT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (RIGHT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
+    (HEAD_COMMAND, "trajectory_msgs/JointTrajectory (HeadYaw, HeadPitch)", "skeletal_model, replay"),
+    (LEFT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (LHand, 0 closed .. 1 open)",
+     "skeletal_model, replay"),
+    (RIGHT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (RHand, 0 closed .. 1 open)",
+     "skeletal_model, replay"),
     (JOINT_ANGLES, "sensor_msgs/JointState (the ten commanded angles)", "skeletal_model"),
     (JOINT_STATES, "sensor_msgs/JointState",
      "robot (pepper_sim, or the naoqi handler from ALMotion.getAngles)"),
