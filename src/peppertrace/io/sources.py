@@ -206,17 +206,20 @@ class RealSenseSource(_Source):
     def _frames(self):
         rs = self.rs
         t0 = None
-        misses = 0
+        misses = stopped_misses = 0
         while True:
             ok, frames = self.pipe.try_wait_for_frames(200)
             if not ok:
-                # The end of the file, or a slow disk: only the playback status tells.
+                # The end of the file, or a slow disk: only the playback status tells. The
+                # playback stops when it has read the last frame, which can still sit in the
+                # pipeline's syncer on a loaded machine: drain it before calling it the end.
                 misses += 1
-                if (self.playback.current_status() == rs.playback_status.stopped
-                        or misses >= 25):
+                if self.playback.current_status() == rs.playback_status.stopped:
+                    stopped_misses += 1
+                if stopped_misses >= 3 or misses >= 25:
                     return
                 continue
-            misses = 0
+            misses = stopped_misses = 0
             if self.align is not None:
                 frames = self.align.process(frames)
             c = frames.get_color_frame()
