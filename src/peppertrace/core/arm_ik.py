@@ -18,13 +18,14 @@ free: the elbow yaw of a straight arm, the shoulder pitch with the upper arm on 
 axis (T-pose), and which side an unreachable elbow yaw or wrist yaw is clamped to.
 
 Wrist yaw follows the hand when MediaPipe's pinky and index landmarks are there: the palm's
-normal, seen from the forearm, gives the angle. Convention (Pepper's zero): at LWristYaw 0 the
-left palm faces the wrist frame's -y (inward with the arm hanging), the right palm +y.
+normal, seen from the forearm, gives the angle (peppertrace.core.wrist: at WristYaw 0 the palm
+faces the wrist frame's -z, as the URDF's fingers say).
 """
 import math
 
 from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, ELBOW_OFFSET,
                      FOREARM_PITCH, JOINT_LIMITS)
+from .wrist import wrist_yaw as _wrist_yaw
 
 # Two candidate poses whose errors differ by less than this are a tie, settled by `previous`.
 TIE_RAD = math.radians(0.5)
@@ -46,7 +47,6 @@ _BEND_MIN = -JOINT_LIMITS["LElbowRoll"][1]
 _BEND_MAX = -JOINT_LIMITS["LElbowRoll"][0]
 _BEND_MAX_COLLISION = COLLISION_ELBOW_ROLL
 _COLLISION_YAW = -COLLISION_ELBOW_YAW
-_WYAW_LO, _WYAW_HI = JOINT_LIMITS["LWristYaw"]
 _TWO_PI = 2.0 * math.pi
 _LOWER = [JOINT_LIMITS[j][0] for j in ARM_JOINTS]
 _UPPER = [JOINT_LIMITS[j][1] for j in ARM_JOINTS]
@@ -199,24 +199,6 @@ def _solve_forearm(fx, fy, fz, prev_yaw):
                     abs(y - prev_yaw) < abs(best[0] - prev_yaw):
                 best = (y, b, d)
     return best
-
-
-def _wrist_yaw(frame_x, frame_y, frame_z, yaw, bend, n, prev):
-    """Wrist yaw that turns Pepper's palm normal toward the human's palm normal `n`."""
-    fallback = prev if prev is not None else 0.0
-    if n is None:
-        return fallback
-    nx = frame_x[0] * n[0] + frame_x[1] * n[1] + frame_x[2] * n[2]
-    ny = frame_y[0] * n[0] + frame_y[1] * n[1] + frame_y[2] * n[2]
-    nz = frame_z[0] * n[0] + frame_z[1] * n[1] + frame_z[2] * n[2]
-    c, s = _cos(yaw), _sin(yaw)
-    ny, nz = c * ny + s * nz, -s * ny + c * nz       # undo the elbow yaw (about x)
-    roll = -bend
-    c, s = _cos(roll), _sin(roll)
-    ny = -s * nx + c * ny                            # undo the elbow roll (about z)
-    if math.hypot(ny, nz) < 0.3:
-        return fallback  # palm normal along the forearm: its turn is not visible
-    return _clamp_arc(_atan2(-nz, -ny), _WYAW_LO, _WYAW_HI, prefer=prev)
 
 
 def _evaluate(p, r, u, f, prev, prev_yaw, uerr=None):

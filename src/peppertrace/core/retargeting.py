@@ -17,6 +17,7 @@ import numpy as np
 from .arm_ik import clamp_list, solve_left
 from .landmarks import REQUIRED_LANDMARKS, RETARGET_ROWS
 from .pepper import ARM_JOINTS, REST_VECTOR, angles_to_vector, vector_to_angles
+from .wrist import WristHold, hand_shape_ok
 
 _REST = REST_VECTOR.tolist()
 _isfinite = math.isfinite
@@ -75,7 +76,7 @@ def _mirror(angles):
     return (p, -r, -y, -e, -w)
 
 
-def landmarks_to_vector(points, previous_vector=None):
+def landmarks_to_vector(points, previous_vector=None, wrist_holds=None):
     """MediaPipe Pose landmarks -> np.ndarray (10,) of arm angles (ARM_JOINTS order), or None.
 
     `points`: (33, 3) metres in the camera's optical frame (or MediaPipe's world landmarks),
@@ -83,6 +84,9 @@ def landmarks_to_vector(points, previous_vector=None):
     hips) is missing or the torso is degenerate (shoulders on top of each other, or hips and
     shoulders on one line). `previous_vector`: the last result, to resolve singularities; an
     arm whose elbow coincides with its shoulder holds it (or the rest pose).
+    A hand whose landmarks cannot tell the palm's turn (core.wrist.hand_shape_ok) leaves its
+    wrist yaw at the previous one (0 without); `wrist_holds`, a (left, right) pair of
+    core.wrist.WristHold, instead holds each wrist at its last confident yaw.
     The result is finite and inside the limits, the elbow collision limit included.
     """
     pts = points if isinstance(points, np.ndarray) else np.asarray(points, dtype=float)
@@ -123,8 +127,8 @@ def landmarks_to_vector(points, previous_vector=None):
     prev_l = tuple(prev[:5]) if prev is not None else None
     prev_r = _mirror(prev[5:]) if prev is not None else None
     lp, li, rp, ri = rows[8:]
-    hand_l = (lp, li) if all(map(_isfinite, lp + li)) else None
-    hand_r = (rp, ri) if all(map(_isfinite, rp + ri)) else None
+    hand_l = (lp, li) if hand_shape_ok(le, lw, lp, li) else None
+    hand_r = (rp, ri) if hand_shape_ok(re, rw, rp, ri) else None
     left = _arm(ls, le, lw, hand_l, bx, by, bz, width, True, prev_l)
     right = _arm(rs, re, rw, hand_r, bx, by, bz, width, False, prev_r)
     hold = prev if prev is not None else _REST
@@ -132,6 +136,9 @@ def landmarks_to_vector(points, previous_vector=None):
         list(_mirror(right) if right is not None else hold[5:])
     if not all(map(_isfinite, out)):
         return None
+    if wrist_holds is not None:
+        out[4] = wrist_holds[0].update(out[4], left is not None and hand_l is not None)
+        out[9] = wrist_holds[1].update(out[9], right is not None and hand_r is not None)
     # Rounding at the limits only: the solver already picks reachable poses.
     return np.array(clamp_list(out))
 
@@ -163,15 +170,18 @@ class PepperRetargeter:
 
     def __init__(self):
         self.last = None
+        self.wrist_holds = (WristHold(), WristHold())
 
     def reset(self):
         self.last = None
+        for hold in self.wrist_holds:
+            hold.reset()
 
     def to_vector(self, points, previous=_LAST):
         prev = self.last if previous is _LAST else previous
         if isinstance(prev, dict):
             prev = angles_to_vector(prev)
-        out = landmarks_to_vector(points, prev)
+        out = landmarks_to_vector(points, prev, self.wrist_holds)
         if out is not None:
             self.last = out
         return out

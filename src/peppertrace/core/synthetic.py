@@ -4,7 +4,7 @@ A Pepper arm pose is turned into a human one by taking the directions of Pepper'
 and forearms (from forward kinematics) and laying human-length segments along them, then the
 body is turned and placed in front of a camera (optical frame: x right, y down, z forward).
 The hands carry MediaPipe's pinky and index landmarks so that the palm normal is Pepper's
-(see `peppertrace.core.retargeting` for the wrist-yaw convention).
+(see `peppertrace.core.wrist` for the wrist-yaw convention).
 `gesture(t)` is a waving motion of Pepper's own arms (the GUI's sample and benchmark feed).
 """
 import math
@@ -53,10 +53,12 @@ def human_landmarks(q, rng=None, distance=(1.5, 3.5), max_turn_deg=30.0, noise_m
         w = e + fore * _unit(fk[side + "Wrist"] - fk[side + "Elbow"])
         body[:, sh], body[:, el], body[:, wr] = s, e, w
         if hands:
+            # Pepper's own hand (URDF): the index finger on the wrist frame's -y on the left
+            # (+y on the right), the pinky opposite, the palm toward -z (core.wrist).
             frame = fk[side + "WristFrame"]
-            x, z = frame[:, :, 0], frame[:, :, 2]
-            body[:, index] = w + 0.08 * x + 0.04 * z
-            body[:, pinky] = w + 0.08 * x - 0.04 * z
+            x, y = frame[:, :, 0], frame[:, :, 1]
+            body[:, index] = w + 0.08 * x - sign * 0.04 * y
+            body[:, pinky] = w + 0.08 * x + sign * 0.04 * y
         body[:, 23 if side == "L" else 24] = np.hstack([zero, sign * 0.1 * np.ones((n, 1)),
                                                         -0.5 * np.ones((n, 1))])
     turn = np.radians(rng.uniform(-max_turn_deg, max_turn_deg, n))

@@ -1,0 +1,128 @@
+"""Pepper's LHand/RHand (0 closed .. 1 open) from the hand landmarks, with hysteresis.
+
+Input: the same (33, 3) landmarks the arms are retargeted from (core.retargeting; NaN rows for
+landmarks not found) and, optionally, MediaPipe's visibility (33,). MediaPipe Pose gives four
+points a hand: wrist, pinky, index and thumb (the model's guesses of the hand's extent). An
+open hand is long and its fingers splay; a fist is short: the openness is the hand's length
+(the mean of wrist->pinky, wrist->index and wrist->thumb) against the forearm's, mapped
+linearly from CLOSED_RATIO (0) to OPEN_RATIO (1).
+
+Where MediaPipe Hands' 21 landmarks of a hand are at hand (a separate, costlier model: the
+caller runs it), `openness_from_hand21` reads the fingers themselves: each fingertip's
+distance from the wrist against its knuckle's.
+
+`HandOpenness` turns either into a command without flicker: a backlash of HYSTERESIS (the
+output moves only once the raw value has moved that far past it), and None while the hand
+cannot be seen (missing or less visible than `min_visibility`, or a degenerate hand).
+"""
+import math
+
+import numpy as np
+
+from .landmarks import L_ELBOW, L_INDEX, L_PINKY, L_WRIST, R_ELBOW, R_INDEX, R_PINKY, R_WRIST
+from .pepper import OTHER_JOINT_LIMITS
+
+L_THUMB, R_THUMB = 21, 22
+_ROWS = {"L": (L_ELBOW, L_WRIST, L_PINKY, L_INDEX, L_THUMB),
+         "R": (R_ELBOW, R_WRIST, R_PINKY, R_INDEX, R_THUMB)}
+
+# Hand length / forearm length of a fist and of an open hand (MediaPipe Pose world landmarks;
+# measured on real images, test/unit/test_hands.py).
+CLOSED_RATIO, OPEN_RATIO = 0.22, 0.36
+# Output backlash: a still hand's jitter stays inside it.
+HYSTERESIS = 0.15
+MIN_HAND_VISIBILITY = 0.5
+HAND_RANGE = OTHER_JOINT_LIMITS["LHand"]
+
+# MediaPipe Hands (21 landmarks): wrist 0; per finger (MCP knuckle, tip).
+_FINGERS = ((5, 8), (9, 12), (13, 16), (17, 20))
+# Tip-to-wrist over knuckle-to-wrist of a fist and of a stretched finger.
+FIST_TIP_RATIO, OPEN_TIP_RATIO = 1.0, 1.9
+
+
+def _ramp(x, lo, hi):
+    return min(1.0, max(0.0, (x - lo) / (hi - lo)))
+
+
+def openness_from_pose(points, side, visibility=None, min_visibility=MIN_HAND_VISIBILITY):
+    """Raw openness in [0, 1] of arm `side` ("L"/"R") from MediaPipe Pose landmarks, or None."""
+    rows = _ROWS[side]
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 25:
+        raise ValueError(f"landmarks have shape {pts.shape}: expected (33, 3) MediaPipe Pose "
+                         "landmarks (x, y, z per row, NaN rows for landmarks not found)")
+    if visibility is not None:
+        vis = np.asarray(visibility, dtype=float)
+        if not float(vis[list(rows[1:])].min()) >= min_visibility:
+            return None
+    elbow, wrist, pinky, index, thumb = (pts[r] for r in rows)
+    if not np.all(np.isfinite(pts[list(rows)])):
+        return None
+    fore = float(np.linalg.norm(wrist - elbow))
+    if not fore > 0.0:
+        return None
+    length = (np.linalg.norm(pinky - wrist) + np.linalg.norm(index - wrist) +
+              np.linalg.norm(thumb - wrist)) / 3.0
+    ratio = float(length) / fore
+    if not math.isfinite(ratio):
+        return None
+    return _ramp(ratio, CLOSED_RATIO, OPEN_RATIO)
+
+
+def openness_from_hand21(hand):
+    """Raw openness in [0, 1] from MediaPipe Hands' (21, 3) landmarks of one hand, or None."""
+    h = np.asarray(hand, dtype=float)
+    if h.shape != (21, 3) or not np.all(np.isfinite(h)):
+        return None
+    wrist = h[0]
+    ratios = []
+    for mcp, tip in _FINGERS:
+        base = float(np.linalg.norm(h[mcp] - wrist))
+        if not base > 0.0:
+            return None
+        ratios.append(float(np.linalg.norm(h[tip] - wrist)) / base)
+    return _ramp(float(np.mean(ratios)), FIST_TIP_RATIO, OPEN_TIP_RATIO)
+
+
+class HandOpenness:
+    """One hand's openness command (0 closed .. 1 open) through time, with hysteresis.
+
+    `update(points, visibility=None, hand21=None)`: (33, 3) Pose landmarks (as the arms'
+    retargeting takes them) and their visibility; `hand21`, MediaPipe Hands' landmarks of this
+    hand where the caller has them, wins over the Pose guess. Returns the openness inside
+    Pepper's LHand/RHand range, or None while the hand is not visible (the caller holds the
+    last command). After a gap the hand starts afresh from its raw value.
+    """
+
+    def __init__(self, side, hysteresis=HYSTERESIS, min_visibility=MIN_HAND_VISIBILITY):
+        side = str(side)[:1].upper()
+        if side not in _ROWS:
+            raise ValueError(f"side {side!r} is neither 'L' nor 'R'")
+        self.side = side
+        self.hysteresis = float(hysteresis)
+        self.min_visibility = float(min_visibility)
+        self._state = None
+
+    def reset(self):
+        self._state = None
+
+    def update(self, points, visibility=None, hand21=None):
+        raw = openness_from_hand21(hand21) if hand21 is not None else None
+        if raw is None:
+            raw = openness_from_pose(points, self.side, visibility, self.min_visibility)
+        if raw is None:
+            self._state = None
+            return None
+        b = self.hysteresis
+        # Stretched so that the backlash still reaches fully open and fully closed.
+        x = raw * (1.0 + 2.0 * b) - b
+        s = self._state
+        if s is None:
+            s = min(1.0, max(0.0, x))
+        elif x > s + b:
+            s = x - b
+        elif x < s - b:
+            s = x + b
+        self._state = min(1.0, max(0.0, s))
+        lo, hi = HAND_RANGE
+        return lo + (hi - lo) * self._state
