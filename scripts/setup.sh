@@ -71,4 +71,5 @@ fi
 
 # --- 4. sample recording of a real person ----------------------------------------------------
 "$VENV/bin/python" scripts/fetch_sample.py
+"$VENV/bin/python" scripts/fetch_hand_images.py || say "hand photos not installed (see above): the hand-openness image tests need them"
 say "done"
