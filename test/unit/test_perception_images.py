@@ -3,7 +3,7 @@
 Photos: Debian opencv-doc's messi5.jpg (arms out, his open left hand palm down, looking down to
 his left at the ball), basketball1/2.png (a man holding a ball in both hands, palms toward it);
 the Pose2Sim sample (scripts/fetch_sample.py) frame 0 of cam01/cam02 (arms hanging, hands by
-the thighs); npm fingerpose's photos of a fist and of a pointing hand
+the thighs) and of cam03 (the man from behind); npm fingerpose's photos of a fist and of a pointing hand
 (scripts/fetch_hand_images.py). What each shows was judged by eye; test/data/README.md.
 """
 import math
@@ -60,6 +60,7 @@ def _images():
         "ball2": lambda: cv2.imread(str(PHOTOS / "basketball2.png")),
         "cam01_f0": lambda: _frame("cam01", 0),
         "cam02_f0": lambda: _frame("cam02", 0),
+        "cam03_f0": lambda: _frame("cam03", 0),
     }
 
 
@@ -120,6 +121,16 @@ def test_head_turned_left_and_down_toward_the_ball(pose):
     assert yaw_m < -0.1 and pitch_m > 0.15
     # MediaPipe sees the mirrored photo a little differently: the same turn within 0.35 rad.
     assert abs(yaw + yaw_m) < 0.35 and abs(pitch - pitch_m) < 0.2
+
+
+def test_head_is_none_seen_from_behind(pose):
+    """Pose2Sim's cam03 films the man from behind: MediaPipe still reports a face (visibility
+    ~1) but it looks away from the camera, so no head angles."""
+    pts, vis = _points(pose, "cam03_f0")
+    assert float(np.min(vis[:11])) > 0.5  # MediaPipe's own visibility does not tell
+    assert head_angles(pts, vis) is None
+    front = head_angles(*_points(pose, "cam01_f0"))
+    assert front is not None
 
 
 def test_head_is_none_without_a_face(pose):

@@ -8,9 +8,10 @@ cross z, forward), so a person who turns as a whole does not turn Pepper's head:
 head's turn on the shoulders does.
 
 The head frame comes from the face itself rather than from the nose's place between the
-shoulders (which mixes a head turn with a lean and a shrug): its y axis runs right ear ->
-left ear (the outer eye corners when the ears are poor), its up axis mouth -> eyes, and its
-forward axis is their cross product. Then, as Pepper's neck turns (HeadYaw about z, then
+shoulders (which mixes a head turn with a lean and a shrug): its y axis runs right -> left
+outer eye corner, its up axis mouth -> eyes, and its forward axis is their cross product.
+(The ears, a longer baseline, agreed worse between two synchronised Pose2Sim views: median
+yaw difference 18.6 deg against 13.9 with the eye corners.) Then, as Pepper's neck turns (HeadYaw about z, then
 HeadPitch about y; pepper.urdf): yaw = atan2(forward . y, forward . x), pitch =
 -asin(forward . z) less the face's own tilt at rest (NEUTRAL_PITCH). Signs as Pepper's:
 HeadYaw + turns left, HeadPitch + looks down.
@@ -30,14 +31,20 @@ L_EYE_INNER, L_EYE, L_EYE_OUTER, R_EYE_INNER, R_EYE, R_EYE_OUTER = 1, 2, 3, 4, 5
 L_EAR, R_EAR, MOUTH_LEFT, MOUTH_RIGHT = 7, 8, 9, 10
 FACE_LANDMARKS = tuple(range(11))
 _BODY = (11, 12, 23, 24)  # shoulders (left, right), hips (left, right)
+_FACE_USED = (L_EYE, L_EYE_OUTER, R_EYE, R_EYE_OUTER, MOUTH_LEFT, MOUTH_RIGHT)
 
 HEAD_YAW_RANGE = OTHER_JOINT_LIMITS["HeadYaw"]
 HEAD_PITCH_RANGE = OTHER_JOINT_LIMITS["HeadPitch"]
 # The face's forward axis (eyes-mouth plane) leans this far from the looking direction in
 # MediaPipe's world landmarks of a person looking straight ahead (radians, + = down).
 NEUTRAL_PITCH = 0.0
-# Face landmarks less visible than this (mean of the nose, eyes and mouth) mean no face.
+# Face landmarks less visible than this (mean of the eyes and mouth) mean no face.
 MIN_FACE_VISIBILITY = 0.5
+# MediaPipe reports a face (visibility ~1) even from behind, facing wherever the body does:
+# a head whose forward axis points away from the camera more than this (the z component, in
+# the camera's axes: z away from it) is not seen, so None. Pose2Sim's back views: 0.57..0.99
+# (5th..95th percentile); its front views: -0.85..-0.24.
+MAX_AWAY = 0.3
 
 
 def _unit(v):
@@ -64,25 +71,15 @@ def body_frame(pts):
 
 def head_frame(pts, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
     """(forward, left, up) unit axes of the head from the face landmarks, or None."""
-    core = [NOSE, L_EYE, R_EYE, MOUTH_LEFT, MOUTH_RIGHT]
-    if not np.all(np.isfinite(pts[core])):
+    if not np.all(np.isfinite(pts[list(_FACE_USED)])):
         return None
     if visibility is not None:
         vis = np.asarray(visibility, dtype=float)
-        if not float(np.mean(vis[core])) >= min_visibility:
+        if not float(np.mean(vis[list(_FACE_USED)])) >= min_visibility:
             return None
-    ears_ok = np.all(np.isfinite(pts[[L_EAR, R_EAR]]))
-    if ears_ok and visibility is not None:
-        ears_ok = min(visibility[L_EAR], visibility[R_EAR]) >= min_visibility
-    if ears_ok:
-        across = pts[L_EAR] - pts[R_EAR]
-    else:
-        across = pts[L_EYE_OUTER] - pts[R_EYE_OUTER]
-    left = _unit(across)
-    eyes = 0.5 * (pts[L_EYE] + pts[R_EYE])
-    mouth = 0.5 * (pts[MOUTH_LEFT] + pts[MOUTH_RIGHT])
-    rise = eyes - mouth
-    if left is None or not np.all(np.isfinite(rise)):
+    left = _unit(pts[L_EYE_OUTER] - pts[R_EYE_OUTER])
+    rise = 0.5 * (pts[L_EYE] + pts[R_EYE] - pts[MOUTH_LEFT] - pts[MOUTH_RIGHT])
+    if left is None:
         return None
     up = _unit(rise - (rise @ left) * left)
     if up is None:
@@ -93,9 +90,10 @@ def head_frame(pts, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
 def head_angles(points, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
     """(HeadYaw, HeadPitch) in radians for MediaPipe landmarks, or None without a face.
 
-    `points`: (33, 3) as core.retargeting takes them; `visibility`: (33,) or None (then only
-    NaN rows count as missing). None when the shoulders, hips or face landmarks are missing,
-    the face is less visible than `min_visibility`, or the frames are degenerate. Both angles
+    `points`: (33, 3) as core.retargeting takes them (camera axes: z away from the camera);
+    `visibility`: (33,) or None (then only NaN rows count as missing). None when the
+    shoulders, hips or face landmarks are missing, the face is less visible than
+    `min_visibility`, it looks away from the camera (MAX_AWAY), or the frames are degenerate. Both angles
     are clipped into HEAD_YAW_RANGE and HEAD_PITCH_RANGE.
     """
     pts = np.asarray(points, dtype=float)
@@ -108,6 +106,8 @@ def head_angles(points, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
         return None
     bx, by, bz = body
     fwd = head[0]
+    if fwd[2] > MAX_AWAY:
+        return None
     fx, fy, fz = float(fwd @ bx), float(fwd @ by), float(fwd @ bz)
     yaw = math.atan2(fy, fx)
     pitch = math.atan2(-fz, math.hypot(fx, fy)) - NEUTRAL_PITCH
