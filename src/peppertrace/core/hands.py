@@ -7,9 +7,12 @@ open hand is long and its fingers splay; a fist is short: the openness is the ha
 (the mean of wrist->pinky, wrist->index and wrist->thumb) against the forearm's, mapped
 linearly from CLOSED_RATIO (0) to OPEN_RATIO (1).
 
-Where MediaPipe Hands' 21 landmarks of a hand are at hand (a separate, costlier model: the
-caller runs it), `openness_from_hand21` reads the fingers themselves: each fingertip's
-distance from the wrist against its knuckle's.
+Where MediaPipe Hands' 21 landmarks of a hand are at hand (a separate model the caller runs;
+mediapipe 0.10.21 ships it, offline), `openness_from_hand21` reads the fingers themselves:
+each fingertip's distance from the wrist against its knuckle's. It costs about as much as Pose
+itself (Pose2Sim sample, 1080x1920, tracking mode, one thread: 0.75x and 1.2x Pose full's
+time in two runs) and finds only about 30% of the hands there (small hands): `make bench`
+(bench/hands.py) measures it, so it is the caller's choice, not the default.
 
 `HandOpenness` turns either into a command without flicker: a backlash of HYSTERESIS (the
 output moves only once the raw value has moved that far past it), and None while the hand
@@ -26,9 +29,12 @@ L_THUMB, R_THUMB = 21, 22
 _ROWS = {"L": (L_ELBOW, L_WRIST, L_PINKY, L_INDEX, L_THUMB),
          "R": (R_ELBOW, R_WRIST, R_PINKY, R_INDEX, R_THUMB)}
 
-# Hand length / forearm length of a fist and of an open hand (MediaPipe Pose world landmarks;
-# measured on real images, test/unit/test_hands.py).
-CLOSED_RATIO, OPEN_RATIO = 0.22, 0.36
+# Hand length / forearm length read as closed and as open (MediaPipe Pose world landmarks).
+# Real open hands measure 0.15..0.30 (Pose2Sim's four views, 5th..95th percentile; Messi's
+# spread fingers 0.22): they read open. No real photo of a whole person making a fist was
+# found in a registry package, so the closed end is a guess; MediaPipe Pose's hand points
+# barely follow the fingers. MediaPipe Hands (openness_from_hand21) is the measured path.
+CLOSED_RATIO, OPEN_RATIO = 0.10, 0.22
 # Output backlash: a still hand's jitter stays inside it.
 HYSTERESIS = 0.15
 MIN_HAND_VISIBILITY = 0.5
@@ -36,7 +42,9 @@ HAND_RANGE = OTHER_JOINT_LIMITS["LHand"]
 
 # MediaPipe Hands (21 landmarks): wrist 0; per finger (MCP knuckle, tip).
 _FINGERS = ((5, 8), (9, 12), (13, 16), (17, 20))
-# Tip-to-wrist over knuckle-to-wrist of a fist and of a stretched finger.
+# Tip-to-wrist over knuckle-to-wrist of a fist and of a stretched finger (real photos through
+# MediaPipe Hands: npm fingerpose's fist 0.0, its pointing hand 0.1, Messi's open hands
+# 0.6..0.8 on this scale; test_perception_images.py).
 FIST_TIP_RATIO, OPEN_TIP_RATIO = 1.0, 1.9
 
 
