@@ -71,4 +71,6 @@ fi
 
 # --- 4. sample recording of a real person ----------------------------------------------------
 "$VENV/bin/python" scripts/fetch_sample.py
+# --- 5. real motion capture (BVH) for the retargeting reference ------------------------------
+"$VENV/bin/python" scripts/fetch_mocap.py
 say "done"

@@ -220,7 +220,8 @@ def _wrist_yaw(frame_x, frame_y, frame_z, yaw, bend, n, prev):
 
 
 def _evaluate(p, r, u, f, prev, prev_yaw, uerr=None):
-    """(total error, p, r, elbow yaw, bend, upper frame) for shoulder (p, r)."""
+    """(total error, p, r, elbow yaw, bend, upper frame, upper error, forearm error) for
+    shoulder (p, r)."""
     if uerr is None:
         ex, ey, ez = _elbow_dir(p, r)
         uerr = _dot_to_angle(ex * u[0] + ey * u[1] + ez * u[2])
@@ -233,14 +234,14 @@ def _evaluate(p, r, u, f, prev, prev_yaw, uerr=None):
         fz = fr[2][0] * f[0] + fr[2][1] * f[1] + fr[2][2] * f[2]
         yaw, bend, fdot = _solve_forearm(fx, fy, fz, prev_yaw)
         ferr = 0.0 if fdot >= 1.0 else _dot_to_angle(fdot)
-    return (uerr + ferr, p, r, yaw, bend, fr)
+    return (uerr + ferr, p, r, yaw, bend, fr, uerr, ferr)
 
 
 def solve_left(u, f, n, prev):
     """Five left-arm angles for unit upper-arm u, forearm f, palm normal n (body frame).
 
-    The pose minimises the sum of the upper-arm and forearm direction errors (radians) over
-    the shoulder candidates; poses within TIE_RAD of the best go to the one nearest `prev`.
+    The pose minimises the larger of the upper-arm and forearm direction errors, then their
+    sum, then the distance to `prev` (peppertrace.core.arm_reach.choose).
     """
     ux, uy, uz = u
     prev_yaw = prev[2] if prev is not None else None
@@ -269,15 +270,9 @@ def solve_left(u, f, n, prev):
                     if cand[0] < top[0]:
                         top = cand
         best_total = min(best_total, top[0])
-    if len(options) == 1:
-        best = options[0]
-    else:
-        near = [o for o in options if o[0] <= best_total + TIE_RAD]
-        if prev is None:
-            best = min(near, key=lambda o: o[0])
-        else:
-            best = min(near, key=lambda o: _distance(o, prev))
-    _, p, r, yaw, bend, fr = best
+    best = _reach.choose(options, u, f, prev, prev_yaw,
+                         lambda p, r: _evaluate(p, r, u, f, prev, prev_yaw))
+    p, r, yaw, bend, fr = best[1:6]
     wyaw = _wrist_yaw(fr[0], fr[1], fr[2], yaw, bend, n, prev[4] if prev is not None else None)
     return p, r, yaw, -bend, wyaw
 
@@ -295,3 +290,7 @@ def clamp_list(v):
     if out[7] >= -_COLLISION_YAW and out[8] > _BEND_MAX_COLLISION:
         out[8] = _BEND_MAX_COLLISION
     return out
+
+
+# arm_reach refines these candidates with the primitives above (it imports this module).
+from . import arm_reach as _reach  # noqa: E402
