@@ -120,13 +120,14 @@ def _minmax(x0, lo, hi, u, f):
     return np.clip(out.x[:4], lo, hi)
 
 
-def solve(u, f, rng=None, starts=STARTS_PER_BOX):
+def solve(u, f, rng=None, starts=STARTS_PER_BOX, boxes=BOXES):
     """Best left-arm pose x = (pitch, roll, elbow yaw, bend) for unit targets u, f, and its
-    (max error, sum of errors) in radians. Deterministic for a given `rng` seed."""
+    (max error, sum of errors) in radians, searched over `boxes`. Deterministic for a given
+    `rng` seed."""
     rng = np.random.default_rng(0) if rng is None else rng
     u, f = np.asarray(u, float), np.asarray(f, float)
     best, best_score = None, None
-    for lo, hi in BOXES:
+    for lo, hi in boxes:
         pool = []
         x0s = [0.5 * (lo + hi)] + [lo + (hi - lo) * rng.uniform(0.05, 0.95, 4)
                                    for _ in range(starts - 1)]

@@ -10,12 +10,14 @@ solved for the true shoulder->elbow vector and the elbow yaw/roll in the true fo
 The right arm is solved as the mirror image of the left (reflecting y maps Pepper's right chain
 onto its left one with roll and yaw negated).
 
-"Closest reachable pose", precisely: first the upper arm is put as close as the shoulder can
-reach to the human's, then the forearm as close as the elbow can reach given that shoulder
-(joint limits and Aldebaran's elbow collision limit). Where two solutions tie (within
-TIE_RAD), the one nearest `previous` wins; `previous` also fixes what the geometry leaves
-free: the elbow yaw of a straight arm, the shoulder pitch with the upper arm on the shoulder
-axis (T-pose), and which side an unreachable elbow yaw or wrist yaw is clamped to.
+"Closest reachable pose", precisely: the pose whose larger link-direction error (upper arm,
+forearm) is smallest, then the smaller sum of the two, then the one nearest `previous`
+(peppertrace.core.arm_reach, which refines this module's candidates when the pose is out of
+reach). The candidates: the shoulder poses nearest the upper arm, each with the forearm as
+close as the elbow can reach given that shoulder (joint limits and Aldebaran's elbow collision
+limit). `previous` also fixes what the geometry leaves free: the elbow yaw of a straight arm,
+the shoulder pitch with the upper arm on the shoulder axis (T-pose), and which side an
+unreachable elbow yaw or wrist yaw is clamped to.
 
 Wrist yaw follows the hand when MediaPipe's pinky and index landmarks are there: the palm's
 normal, seen from the forearm, gives the angle. Convention (Pepper's zero): at LWristYaw 0 the
