@@ -38,7 +38,7 @@ BOXES = (
      np.array([_P[1], _R[1], -COLLISION_ELBOW_YAW, COLLISION_ELBOW_ROLL])),
 )
 WEIGHTS = (0.3, 1.0, 3.0)
-STARTS_PER_BOX = 6
+STARTS_PER_BOX = 4
 _C9, _S9 = math.cos(FOREARM_PITCH), math.sin(FOREARM_PITCH)
 _RY9 = np.array([[_C9, 0.0, _S9], [0.0, 1.0, 0.0], [-_S9, 0.0, _C9]])
 

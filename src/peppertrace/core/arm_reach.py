@@ -26,6 +26,8 @@ TIE_MAX = math.radians(0.25)
 # real mocap of the benchmark, fewer iterations or one start leave regrets of degrees.
 ITERATIONS = 14
 STARTS = 2
+# A step that lowers the larger error by less than this (rad, 0.0006 deg) ends the refinement.
+TOLERANCE = 1e-5
 _STEP_MIN = 1e-7
 
 _cos, _sin, _sqrt = math.cos, math.sin, math.sqrt
@@ -116,7 +118,10 @@ def refine(p, r, u, f, prev_yaw, iterations=None):
         st = _state(np_, nr, u, f, prev_yaw)
         new = st[0] if st[0] > st[3] else st[3]
         if new < cur - 1e-12:
+            done = new > cur - TOLERANCE
             p, r, cur = np_, nr, new
+            if done:
+                break
             a, ap, ar, b, bp, br = st
             mu *= 2.0
         else:
