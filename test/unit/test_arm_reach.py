@@ -86,6 +86,9 @@ def test_regret_on_real_mocap_within_target(mocap):
     """The project against the bounded optimiser on 40 frames spread over the 4-minute clip."""
     vectors = reach.retarget_sequence(mocap)
     assert all(v is not None and within_limits(v) for v in vectors)
+    # Continuity: at 30 fps no shoulder or elbow joint jumps between branches (upper arm
+    # first jumped by up to 3.6 rad on this clip).
+    assert reach.largest_steps(vectors).max() < 0.5
     idx = np.linspace(0, len(mocap) - 1, 40).astype(int)
     errs, targets = reach.project_errors(mocap[idx], [vectors[i] for i in idx])
     opt = np.degrees(reach.optima(targets))

@@ -57,6 +57,12 @@ def retarget_sequence(landmarks):
     return out
 
 
+def largest_steps(vectors):
+    """Per frame, the largest change of a shoulder or elbow joint from the frame before (rad)."""
+    v = np.array(vectors)
+    return np.abs(np.diff(v, axis=0))[:, [0, 1, 2, 3, 5, 6, 7, 8]].max(1)
+
+
 def project_errors(landmarks, vectors):
     """(arms, 2) upper-arm and forearm errors (rad) and the (arms, 2, 3) targets, both arms
     of each frame (left, then right mirrored onto the left)."""
@@ -77,13 +83,14 @@ def optima(targets, seed=0):
 
 def mocap_regret(step=MOCAP_STEP):
     """(regret deg, project max error deg, optimum deg) per arm on the mocap, every `step`th
-    frame of the project run over every frame (so `previous` is the real one)."""
+    frame of the project run over every frame (so `previous` is the real one), and the
+    largest joint step of each frame of that run."""
     lm = load_mocap()
     vectors = retarget_sequence(lm)
     errs, targets = project_errors(lm[::step], vectors[::step])
     opt = np.degrees(optima(targets))
     proj = np.degrees(errs.max(1))
-    return proj - opt, proj, opt
+    return proj - opt, proj, opt, largest_steps(vectors)
 
 
 def _pct(a, q):
@@ -92,7 +99,7 @@ def _pct(a, q):
 
 def bench_reach_regret():
     rows = []
-    reg, proj, opt = mocap_regret()
+    reg, proj, opt, steps = mocap_regret()
     out = opt > REACHABLE_DEG
     rows += [
         ("reach mocap arms (out of reach > 0.5 deg)", f"{len(reg)} ({out.mean():.0%})", "", None),
@@ -104,6 +111,9 @@ def bench_reach_regret():
         ("reach mocap reachable link error median", float(np.median(proj[~out])), "deg",
          "<= 1.5"),
         ("reach mocap reachable link error p95", _pct(proj[~out], 95), "deg", "<= 3"),
+        ("reach mocap largest joint step between frames (30 fps, all 7184)", float(steps.max()),
+         "rad", None),
+        ("reach mocap frames with a joint step over 0.3 rad", int((steps > 0.3).sum()), "", None),
     ]
     q = random_poses(SYNTHETIC, np.random.default_rng(11))
     lm = human_landmarks(q, np.random.default_rng(2), distance=(1.5, 3.5), max_turn_deg=30.0,
@@ -119,6 +129,7 @@ def bench_reach_regret():
          None),
         ("reach synthetic regret median", float(np.median(regret)), "deg", "<= 0.5"),
         ("reach synthetic regret p95", _pct(regret, 95), "deg", "<= 2"),
+        ("reach synthetic regret max", float(regret.max()), "deg", None),
         ("reach synthetic reachable link error median", float(np.median(proj)), "deg", "<= 1.5"),
         ("reach synthetic reachable link error p95", _pct(proj, 95), "deg", "<= 3"),
     ]
