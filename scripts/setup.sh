@@ -68,9 +68,9 @@ fi
 
 # --- 3. extra MediaPipe models (lite and heavy) from the npm package @mediapipe/pose ---------
 "$VENV/bin/python" scripts/install_models.py || say "extra models not installed (see above); the full model still works"
+# --- 3b. real motion capture (BVH) for the retargeting's closest-pose reference -------------
+"$VENV/bin/python" scripts/fetch_mocap.py
 
 # --- 4. sample recording of a real person ----------------------------------------------------
 "$VENV/bin/python" scripts/fetch_sample.py
-# --- 5. real motion capture (BVH) for the retargeting reference ------------------------------
-"$VENV/bin/python" scripts/fetch_mocap.py
 say "done"
