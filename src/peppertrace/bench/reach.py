@@ -150,32 +150,24 @@ def bench_reach_cost():
                        f"{proc.stderr[-2000:]}")
 
 
-def _per_frame_us(step, frames, repeat=3):
-    best = math.inf
-    for _ in range(repeat):
-        t = time.perf_counter()
-        step(frames)
-        best = min(best, (time.perf_counter() - t) / len(frames))
-    return best * 1e6
+def _per_frame_us(step, frames):
+    t = time.perf_counter()
+    step(frames)
+    return (time.perf_counter() - t) / len(frames) * 1e6
 
 
-def _cost_rows(frames=40):
+def _cost_rows(frames=30, rounds=3):
+    """Inference and the retargeting timed in alternating rounds (the best round of each
+    kept), so that load from other users of the machine hits both alike."""
     from ..core.filters import make_filter
     from ..core.safety import SafetyStage
     from peppertrace.io.pose import PoseEstimator, usable_cores
     from .skeletal import _time_each, load_frames
     imgs = load_frames(frames, (1280, 720))
-    # On a shared machine two threads can be slower than one: the faster is reported, as the
-    # node's own thread chooser would settle on it.
-    best = []
-    for n in sorted({1, usable_cores()}):
-        with PoseEstimator("full", n) as est:
-            t = float(np.median(_time_each(lambda i, f: est.process(f), imgs))) * 1e6
-            best.append((t, est.threads))
-    infer_us, threads = min(best)
-    mocap = load_mocap()[::4]
+    mocap = load_mocap()[::8]
     world = np.load(WORLD).astype(float)
     world = world[~np.isnan(world[:, [11, 12, 13, 14, 15, 16, 23, 24]]).any((1, 2))]
+    seqs = (("real MediaPipe world landmarks", world), ("real mocap", mocap))
 
     def arms(seq):
         retarget_sequence(seq)
@@ -188,10 +180,28 @@ def _cost_rows(frames=40):
                 prev = q
                 safety.apply(filt(q, k / 30.0), k / 30.0)
 
+    # On a shared machine two threads can be slower than one: the faster is reported, as the
+    # node's own thread chooser would settle on it.
+    estimators = [PoseEstimator("full", n) for n in sorted({1, usable_cores()})]
+    infer = {est.threads: math.inf for est in estimators}
+    best = {(name, kind): math.inf for name, _ in seqs for kind in ("arms", "full")}
+    try:
+        for _ in range(rounds):
+            for est in estimators:
+                t = float(np.median(_time_each(lambda i, f: est.process(f), imgs))) * 1e6
+                infer[est.threads] = min(infer[est.threads], t)
+            for name, seq in seqs:
+                best[name, "arms"] = min(best[name, "arms"], _per_frame_us(arms, seq))
+                best[name, "full"] = min(best[name, "full"], _per_frame_us(full, seq))
+    finally:
+        for est in estimators:
+            est.close()
+    threads = min(infer, key=infer.get)
+    infer_us = infer[threads]
     rows = [(f"reach MediaPipe full 1280x720 inference ({threads} threads)", infer_us / 1000.0,
              "ms/frame", None)]
-    for name, seq in (("real MediaPipe world landmarks", world), ("real mocap", mocap)):
-        a_us, f_us = _per_frame_us(arms, seq), _per_frame_us(full, seq)
+    for name, _ in seqs:
+        a_us, f_us = best[name, "arms"], best[name, "full"]
         rows += [
             (f"reach arm retarget, {name}", a_us, "us/frame", None),
             (f"reach arm retarget share of inference, {name}", 100.0 * a_us / infer_us, "%",
