@@ -62,6 +62,10 @@ def test_bvh_reader_forward_kinematics_and_errors():
         bvh.parse("MOTION\nFrames: 1\n")
     with pytest.raises(bvh.BvhError, match="MOTION"):
         bvh.parse(TINY_BVH.split("MOTION")[0])
+    with pytest.raises(bvh.BvhError, match="outside a joint"):
+        bvh.parse("HIERARCHY\nOFFSET 1 2 3\n")
+    with pytest.raises(bvh.BvhError, match="cut short"):
+        bvh.parse(TINY_BVH.split("JOINT")[0])
     with pytest.raises(bvh.BvhError, match="no joint for landmark 11"):
         bvh.to_landmarks(m)
 

@@ -30,7 +30,7 @@ STARTS = 2
 TOLERANCE = 1e-5
 _STEP_MIN = 1e-7
 
-_cos, _sin, _sqrt = math.cos, math.sin, math.sqrt
+_cos, _sin = math.cos, math.sin
 _AX, _AY, _AZ, _A = _ik._AX, _ik._AY, _ik._AZ, _ik._A
 _C9, _S9 = _ik._C9, _ik._S9
 _PLO, _PHI = _ik._PITCH_LO, _ik._PITCH_HI

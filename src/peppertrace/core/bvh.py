@@ -91,13 +91,18 @@ def parse(text):
             stack.pop()
             if not stack:
                 break
+        elif tok in ("OFFSET", "CHANNELS") and not stack:
+            raise BvhError(f"BVH {tok} outside a joint's braces")
         elif tok == "OFFSET":
             try:
                 offsets[stack[-1]] = tuple(float(take()) for _ in range(3))
             except ValueError as exc:
                 raise BvhError(f"BVH OFFSET of {names[stack[-1]]} is not three numbers") from exc
         elif tok == "CHANNELS":
-            n = int(take())
+            count = take()
+            if not count.isdigit():
+                raise BvhError(f"BVH CHANNELS of {names[stack[-1]]} must start with a count")
+            n = int(count)
             chans = tuple(take() for _ in range(n))
             for c in chans:
                 if len(c) != 9 or c[0] not in "XYZ" or c[1:] not in ("position", "rotation"):
