@@ -10,12 +10,14 @@ solved for the true shoulder->elbow vector and the elbow yaw/roll in the true fo
 The right arm is solved as the mirror image of the left (reflecting y maps Pepper's right chain
 onto its left one with roll and yaw negated).
 
-"Closest reachable pose", precisely: first the upper arm is put as close as the shoulder can
-reach to the human's, then the forearm as close as the elbow can reach given that shoulder
-(joint limits and Aldebaran's elbow collision limit). Where two solutions tie (within
-TIE_RAD), the one nearest `previous` wins; `previous` also fixes what the geometry leaves
-free: the elbow yaw of a straight arm, the shoulder pitch with the upper arm on the shoulder
-axis (T-pose), and which side an unreachable elbow yaw or wrist yaw is clamped to.
+"Closest reachable pose", precisely: the pose whose larger link-direction error (upper arm,
+forearm) is smallest, then the smaller sum of the two, then the one nearest `previous`
+(peppertrace.core.arm_reach, which refines this module's candidates when the pose is out of
+reach). The candidates: the shoulder poses nearest the upper arm, each with the forearm as
+close as the elbow can reach given that shoulder (joint limits and Aldebaran's elbow collision
+limit). `previous` also fixes what the geometry leaves free: the elbow yaw of a straight arm,
+the shoulder pitch with the upper arm on the shoulder axis (T-pose), and which side an
+unreachable elbow yaw or wrist yaw is clamped to.
 
 Wrist yaw follows the hand when MediaPipe's pinky and index landmarks are there: the palm's
 normal, seen from the forearm, gives the angle (peppertrace.core.wrist: at WristYaw 0 the palm
@@ -202,7 +204,8 @@ def _solve_forearm(fx, fy, fz, prev_yaw):
 
 
 def _evaluate(p, r, u, f, prev, prev_yaw, uerr=None):
-    """(total error, p, r, elbow yaw, bend, upper frame) for shoulder (p, r)."""
+    """(total error, p, r, elbow yaw, bend, upper frame, upper error, forearm error) for
+    shoulder (p, r)."""
     if uerr is None:
         ex, ey, ez = _elbow_dir(p, r)
         uerr = _dot_to_angle(ex * u[0] + ey * u[1] + ez * u[2])
@@ -215,14 +218,14 @@ def _evaluate(p, r, u, f, prev, prev_yaw, uerr=None):
         fz = fr[2][0] * f[0] + fr[2][1] * f[1] + fr[2][2] * f[2]
         yaw, bend, fdot = _solve_forearm(fx, fy, fz, prev_yaw)
         ferr = 0.0 if fdot >= 1.0 else _dot_to_angle(fdot)
-    return (uerr + ferr, p, r, yaw, bend, fr)
+    return (uerr + ferr, p, r, yaw, bend, fr, uerr, ferr)
 
 
 def solve_left(u, f, n, prev):
     """Five left-arm angles for unit upper-arm u, forearm f, palm normal n (body frame).
 
-    The pose minimises the sum of the upper-arm and forearm direction errors (radians) over
-    the shoulder candidates; poses within TIE_RAD of the best go to the one nearest `prev`.
+    The pose minimises the larger of the upper-arm and forearm direction errors, then their
+    sum, then the distance to `prev` (peppertrace.core.arm_reach.choose).
     """
     ux, uy, uz = u
     prev_yaw = prev[2] if prev is not None else None
@@ -251,15 +254,9 @@ def solve_left(u, f, n, prev):
                     if cand[0] < top[0]:
                         top = cand
         best_total = min(best_total, top[0])
-    if len(options) == 1:
-        best = options[0]
-    else:
-        near = [o for o in options if o[0] <= best_total + TIE_RAD]
-        if prev is None:
-            best = min(near, key=lambda o: o[0])
-        else:
-            best = min(near, key=lambda o: _distance(o, prev))
-    _, p, r, yaw, bend, fr = best
+    best = _reach.choose(options, u, f, prev, prev_yaw,
+                         lambda p, r: _evaluate(p, r, u, f, prev, prev_yaw))
+    p, r, yaw, bend, fr = best[1:6]
     wyaw = _wrist_yaw(fr[0], fr[1], fr[2], yaw, bend, n, prev[4] if prev is not None else None)
     return p, r, yaw, -bend, wyaw
 
@@ -277,3 +274,7 @@ def clamp_list(v):
     if out[7] >= -_COLLISION_YAW and out[8] > _BEND_MAX_COLLISION:
         out[8] = _BEND_MAX_COLLISION
     return out
+
+
+# arm_reach refines these candidates with the primitives above (it imports this module).
+from . import arm_reach as _reach  # noqa: E402
