@@ -75,7 +75,9 @@ def test_non_finite_refuses_the_whole_message_naming_the_joint():
 
 
 def test_unknown_joint_unseeded_joint_and_malformed_points_are_refused():
-    assert rule().apply(["HeadYaw"], [([0.0], 1.0)]).refused
+    assert rule().apply(["HeadYaw"], [([0.0], 1.0)]).refused      # unseeded
+    # Pepper balances on its hip and knee: no rule takes them, seeded or not.
+    assert "HipPitch" in rule(pose={"HipPitch": 0.0}).apply(["HipPitch"], [([0.0], 1.0)]).reason
     assert "LElbowYaw" in CommandRule(0.5).apply(LEFT, [(REST_LEFT, 1.0)]).reason
     assert CommandRule(0.5, allow_unseeded=True).apply(LEFT, [(REST_LEFT, 0.0)]).points
     assert rule().apply(LEFT, [([0.0] * 3, 1.0)]).refused
@@ -85,7 +87,7 @@ def test_unknown_joint_unseeded_joint_and_malformed_points_are_refused():
     with pytest.raises(ValueError):
         CommandRule(1.5)
     with pytest.raises(ValueError):
-        CommandRule(0.5, joints=["HeadYaw"])
+        CommandRule(0.5, joints=["KneePitch"])
 
 
 def test_head_joints_come_from_tables():

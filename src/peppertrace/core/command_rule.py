@@ -14,21 +14,27 @@ with `violations` / `RuleChecker`. Per point:
 * the straight path between two points (what a position-only trajectory controller and the
   simulated Pepper follow) stays out of the collision zone: where it would cut through the
   zone's corner, a waypoint at the corner is inserted. Clamping a point alone is not enough:
-  a move between two allowed poses can still swing the forearm into the torso.
+  a move between two allowed poses can still swing the forearm into the torso;
+* the head the same way: HeadPitch clamped into the range Aldebaran documents for the
+  HeadYaw it goes with (core.head_limits; the yaw gives way only when a message does not name
+  the pitch), and a waypoint where a straight head move passes a row of that table.
 
-The limits come from tables keyed by Pepper's joint names (peppertrace.core.pepper), so head
-or hand joints are added by giving their names with tables that hold them.
+The limits come from tables keyed by Pepper's joint names (peppertrace.core.pepper); by
+default the arms, the head and the hands (IMITATED_JOINTS). Hip and knee are in no table:
+Pepper balances on them, so a command naming them is refused.
 """
 import math
 from dataclasses import dataclass, field
 
-from .pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, JOINT_LIMITS,
-                     MAX_VELOCITY)
+from . import head_limits, head_rule
+from .pepper import (ALL_JOINT_LIMITS, ALL_MAX_VELOCITY, COLLISION_ELBOW_ROLL,
+                     COLLISION_ELBOW_YAW, IMITATED_JOINTS)
 
 # (elbow yaw, elbow roll, sign): in sign-space (u = sign*yaw, w = sign*roll) the collision
 # zone is u >= COLLISION_ELBOW_YAW and w > COLLISION_ELBOW_ROLL (FACTS.md: LElbowRoll may not
 # go below -78 deg while LElbowYaw <= -60 deg; mirrored on the right).
 COLLISION_PAIRS = (("LElbowYaw", "LElbowRoll", -1.0), ("RElbowYaw", "RElbowRoll", 1.0))
+HEAD_YAW, HEAD_PITCH = head_rule.HEAD_YAW, head_rule.HEAD_PITCH
 _Y = COLLISION_ELBOW_YAW
 _R = COLLISION_ELBOW_ROLL
 # Rounding (float arithmetic, ROS Durations in whole nanoseconds) is not a violation.
@@ -80,14 +86,14 @@ class CommandRule:
     robot reports its pose at all).
     """
 
-    def __init__(self, speed_fraction, joints=None, limits=JOINT_LIMITS,
-                 max_velocity=MAX_VELOCITY, allow_unseeded=False):
+    def __init__(self, speed_fraction, joints=None, limits=ALL_JOINT_LIMITS,
+                 max_velocity=ALL_MAX_VELOCITY, allow_unseeded=False):
         fraction = _finite_number(speed_fraction)
         if fraction is None or not 0 < fraction <= 1:
             raise ValueError(f"speed_fraction = {speed_fraction!r}: expected a finite number "
                              "in (0, 1] (the fraction of each joint's maximum speed)")
         self.speed_fraction = fraction
-        self.joints = tuple(ARM_JOINTS if joints is None else joints)
+        self.joints = tuple(IMITATED_JOINTS if joints is None else joints)
         missing = [j for j in self.joints if j not in limits or j not in max_velocity]
         if missing:
             raise ValueError(f"no limits or maximum speed for {', '.join(missing)}: give tables "
@@ -95,6 +101,7 @@ class CommandRule:
         self.limits = {j: (float(limits[j][0]), float(limits[j][1])) for j in self.joints}
         self.max_speed = {j: float(max_velocity[j]) * fraction for j in self.joints}
         self.pairs = [p for p in COLLISION_PAIRS if p[0] in self.joints and p[1] in self.joints]
+        self.head = HEAD_PITCH in self.joints
         self.allow_unseeded = allow_unseeded
         self.last = {}
 
@@ -200,6 +207,8 @@ class CommandRule:
                     q[roll] = sign * _R
                 else:
                     q[yaw] = sign * math.nextafter(_Y, -math.inf)
+        if self.head and (HEAD_YAW in q or HEAD_PITCH in q):
+            head_rule.clamp_head(q, previous, self.limits[HEAD_YAW][1])
         return q
 
     def _need(self, previous, q, names):
@@ -213,13 +222,21 @@ class CommandRule:
         """[b], or [corner waypoint, b] when the straight move a -> b cuts the collision zone."""
         crossing = [p for p in self.pairs if _cuts_zone(a, b, p)]
         if not crossing:
-            return [b]
-        # Halfway for the other joints, inside their limits (a measured start may be outside).
-        w = {n: min(max((a[n] + b[n]) / 2, self.limits[n][0]), self.limits[n][1])
-             if n in a else b[n] for n in names}
-        for yaw, roll, sign in crossing:
-            w[yaw], w[roll] = sign * _Y, sign * _R
-        return [w, b]
+            legs = [b]
+        else:
+            # Halfway for the other joints, inside their limits (a measured start may be
+            # outside).
+            w = {n: min(max((a[n] + b[n]) / 2, self.limits[n][0]), self.limits[n][1])
+                 if n in a else b[n] for n in names}
+            for yaw, roll, sign in crossing:
+                w[yaw], w[roll] = sign * _Y, sign * _R
+            if self.head and HEAD_PITCH in w:
+                w[HEAD_PITCH] = head_limits.clamp_pitch(w.get(HEAD_YAW, a.get(HEAD_YAW)),
+                                                        w[HEAD_PITCH])
+            legs = [w, b]
+        if self.head and HEAD_YAW in names and HEAD_PITCH in names:
+            legs = head_rule.split_head(a, legs, names)
+        return legs
 
 
 def _interval(f0, f1, c):
@@ -257,15 +274,16 @@ class Violation:
 
     point: int
     joint: str
-    kind: str      # "non-finite", "limit", "collision", "collision path", "speed", "time"
+    kind: str      # "non-finite", "limit", "collision", "collision path", "head",
+    #                "head path", "speed", "time"
     detail: str
 
     def __str__(self):
         return f"point {self.point} {self.joint}: {self.kind}: {self.detail}"
 
 
-def violations(names, points, speed_fraction, previous=None, joints=None, limits=JOINT_LIMITS,
-               max_velocity=MAX_VELOCITY):
+def violations(names, points, speed_fraction, previous=None, joints=None,
+               limits=ALL_JOINT_LIMITS, max_velocity=ALL_MAX_VELOCITY):
     """Every way the timed points [(positions, time_from_start_s)] break the rule.
 
     `previous` ({joint: angle}) is where the move starts (the previous message's last point
@@ -273,7 +291,7 @@ def violations(names, points, speed_fraction, previous=None, joints=None, limits
     for paths (export, robot backends) that want to check rather than fix.
     """
     names = [str(n) for n in names]
-    known = set(ARM_JOINTS if joints is None else joints)
+    known = set(IMITATED_JOINTS if joints is None else joints)
     out = []
     for n in names:
         if n not in known or n not in limits or n not in max_velocity:
@@ -306,6 +324,9 @@ def violations(names, points, speed_fraction, previous=None, joints=None, limits
                 elif _cuts_zone(last, full, (yaw, roll, sign), tol=1e-7):
                     out.append(Violation(i, roll, "collision path", "the straight move from "
                                          "the previous point passes through the zone"))
+        problem = head_rule.head_problem(last, full, q) if HEAD_PITCH in known else None
+        if problem:
+            out.append(Violation(i, HEAD_PITCH, *problem))
         gap = t - prev_t
         if i > 1 and gap <= 0:
             out.append(Violation(i, "", "time", f"time_from_start {t:g} s does not increase"))

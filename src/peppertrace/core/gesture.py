@@ -182,7 +182,8 @@ def lead_in_time(names, speed_fraction):
 def build_gesture(motion, tolerance=math.radians(DEFAULT_TOLERANCE_DEG), max_keys=None,
                   speed_fraction=1.0, lead_in=None):
     """Keys for every joint of `motion`; `max_keys` per joint instead of the tolerance."""
-    from .gesture_rule import corner_samples, curve_violations, dense_points, rule_retime
+    from .gesture_rule import (corner_samples, curve_violations, dense_points, head_samples,
+                               rule_retime)
 
     if not 0 < speed_fraction <= 1:
         raise GestureError(f"speed fraction {speed_fraction!r}: expected a number in (0, 1]")
@@ -196,7 +197,7 @@ def build_gesture(motion, tolerance=math.radians(DEFAULT_TOLERANCE_DEG), max_key
         raise GestureError(f"lead-in {lead:g} s: expected more than 0 (keys start after 0)")
     src = {n: (t + lead, q) for n, (t, q) in motion.tracks.items()}
     planned = max(t[-1] for t, _ in src.values())
-    src, _ = rule_retime(src, speed_fraction)
+    src, _ = rule_retime(head_samples(src), speed_fraction)
     src, forced = corner_samples(src)
     for attempt in range(6):
         src, keys = _fit(src, names, tolerance, max_keys, speed_fraction, forced, lead)
@@ -265,7 +266,7 @@ def _gesture(src, keys, names, lead, speed_fraction, tolerance):
 
 
 def _pair_of(joint):
-    for yaw, roll, _ in _COLLISION_PAIRS:
+    for yaw, roll, _ in _COLLISION_PAIRS + (("HeadYaw", "HeadPitch", 0.0),):
         if joint in (yaw, roll):
             return (yaw, roll)
     return (joint,)

@@ -5,11 +5,14 @@
   stretches its gap, and every joint's samples take the same new time line;
 - `curve_violations`: the gesture's Bezier curves sampled densely and judged by
   `command_rule.violations` (limits, elbow collision zone along the path, speed over each
-  gap): the export writes nothing that fails it.
+  gap): the export writes nothing that fails it;
+- `corner_samples` / `head_samples`: samples that keep the curves between keys out of the
+  elbow collision zone and inside the head pitch table.
 """
 import numpy as np
 
-from .command_rule import COLLISION_PAIRS, CommandRule, violations
+from . import head_limits
+from .command_rule import COLLISION_PAIRS, HEAD_PITCH, HEAD_YAW, CommandRule, violations
 from .pepper import COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW, joint_limits, max_velocity
 
 DENSE_STEP_S = 0.01
@@ -79,6 +82,29 @@ def corner_samples(src):
             for a, c, b in zip(grid[cut], times, grid[cut + 1]):
                 forced[n] |= {int(np.searchsorted(t, x)) for x in (a, c, b)}
     return src, forced
+
+
+def head_samples(src):
+    """src with each HeadPitch sample inside the range Aldebaran allows at the largest |HeadYaw|
+    of it and its neighbours (core.head_limits).
+
+    Between two consecutive keys the monotone curves stay in the box the two poses span, and
+    the range narrows as |yaw| grows: a pitch allowed at the box's largest |yaw| is allowed
+    everywhere in it. So where keys sit at consecutive samples (the refinement puts them there
+    where a curve broke the rule), the curves keep to the table.
+    """
+    if HEAD_PITCH not in src:
+        return src
+    src = dict(src)
+    t, pitch = src[HEAD_PITCH]
+    if HEAD_YAW in src:
+        yaw = np.abs(np.interp(t, *src[HEAD_YAW]))
+        wide = np.maximum(yaw, np.maximum(np.r_[yaw[:1], yaw[:-1]], np.r_[yaw[1:], yaw[-1:]]))
+    else:
+        wide = np.full(len(t), np.nan)
+    ranges = np.array([head_limits.pitch_range(y) for y in wide]).reshape(-1, 2)
+    src[HEAD_PITCH] = (t, np.clip(pitch, ranges[:, 0], ranges[:, 1]))
+    return src
 
 
 def dense_points(gesture, step=DENSE_STEP_S):

@@ -61,6 +61,24 @@ OTHER_MAX_VELOCITY = MappingProxyType({
 DIMENSIONLESS_JOINTS = frozenset({"LHand", "RHand"})
 
 
+# Every joint PepperTrace commands (arms, head, hands) -> limits / maximum speed: the command
+# rule's default tables. The hip and knee are in neither: Pepper balances on them, so any
+# command naming them is refused.
+ALL_JOINT_LIMITS = MappingProxyType({**JOINT_LIMITS, **OTHER_JOINT_LIMITS})
+ALL_MAX_VELOCITY = MappingProxyType({**MAX_VELOCITY, **OTHER_MAX_VELOCITY})
+
+
+def hand_position(openness):
+    """A hand's openness (0 closed .. 1 open, the hand topics' meaning) as LHand/RHand.
+
+    The robot's hand joints span only 0.02 .. 0.98 (pepper_description): 0 and 1 are its most
+    closed and most open, so openness is clamped into that range, not rescaled (0.5 stays 0.5).
+    The command rule does the same to whatever reaches a hand topic.
+    """
+    lo, hi = OTHER_JOINT_LIMITS["LHand"]
+    return min(max(float(openness), lo), hi)
+
+
 def joint_limits(name):
     """(lower, upper) of any joint PepperTrace can command; KeyError for other names."""
     return JOINT_LIMITS[name] if name in JOINT_LIMITS else OTHER_JOINT_LIMITS[name]
