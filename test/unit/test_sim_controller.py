@@ -27,9 +27,10 @@ def test_starts_at_rest_and_holds():
     ctl = SimController()
     _, pos = run(ctl, 0.0, 1.0)
     rest = np.array([REST_POSTURE[n] for n in ARM_JOINTS])
-    assert np.allclose(pos, rest)
+    assert np.allclose(pos[:, :10], rest)      # the arm joints come first
     assert ctl.counters == {"received": 0, "accepted": 0, "refused": 0, "clamped": 0,
-                            "speed_limited": 0, "collision_clamped": 0, "collision_limited": 0}
+                            "speed_limited": 0, "collision_clamped": 0, "collision_limited": 0,
+                            "head_clamped": 0, "head_limited": 0}
 
 
 @pytest.mark.parametrize("names, points, words", [
@@ -150,7 +151,7 @@ def test_no_joint_moves_faster_than_its_max_velocity():
     ctl.accept(list(LEFT_ARM_JOINTS), [(0.0, target)], now=0.0)
     times, pos = run(ctl, 0.0, 1.0)
     vmax = np.array([MAX_VELOCITY[n] for n in ARM_JOINTS])
-    speeds = np.abs(np.diff(pos, axis=0)) / DT
+    speeds = np.abs(np.diff(pos[:, :10], axis=0)) / DT
     assert np.all(speeds <= vmax * (1 + 1e-9))
     assert speeds[:, I["LShoulderPitch"]].max() == pytest.approx(MAX_VELOCITY["LShoulderPitch"])
     assert ctl.counters["speed_limited"] > 0
@@ -177,7 +178,7 @@ def test_positions_beyond_limits_are_clamped_and_counted():
     _, pos = run(ctl, 0.0, 2.0)
     lower = np.array([JOINT_LIMITS[x][0] for x in ARM_JOINTS])
     upper = np.array([JOINT_LIMITS[x][1] for x in ARM_JOINTS])
-    assert np.all(pos >= lower) and np.all(pos <= upper)
+    assert np.all(pos[:, :10] >= lower) and np.all(pos[:, :10] <= upper)
     k = int(round(1.0 / DT))
     assert pos[k, I["LShoulderRoll"]] == pytest.approx(JOINT_LIMITS["LShoulderRoll"][1])
     assert pos[k, I["LElbowRoll"]] == pytest.approx(JOINT_LIMITS["LElbowRoll"][1])
@@ -203,7 +204,7 @@ def test_collision_limit_is_enforced_and_counted_like_the_joint_limits():
     assert ctl.accept(names, [(2.0, [1.0, 0.3, -1.5, -1.55, 0.0])], now=0.0) == 1
     assert ctl.counters["collision_clamped"] == 1 and ctl.counters["clamped"] == 0
     _, pos = run(ctl, 0.0, 3.0)
-    assert all(within_limits(p) for p in pos)
+    assert all(within_limits(p[:10]) for p in pos)
     assert pos[-1][I["LElbowRoll"]] == pytest.approx(-COLLISION_ELBOW_ROLL)
     # Only the roll named, the yaw already in the zone's range: clamped from the current yaw.
     assert ctl.accept(["LElbowRoll"], [(1.0, [-1.55])], now=3.0) == 1
@@ -212,6 +213,6 @@ def test_collision_limit_is_enforced_and_counted_like_the_joint_limits():
     run(ctl, 3.02, 6.0)
     ctl.accept(names, [(0.3, [1.0, 0.3, -1.5, -1.3, 0.0])], now=6.0)
     _, pos = run(ctl, 6.02, 8.0)
-    assert all(within_limits(p) for p in pos)
+    assert all(within_limits(p[:10]) for p in pos)
     assert ctl.counters["collision_limited"] > 0
     assert pos[-1][I["LElbowYaw"]] == pytest.approx(-1.5)

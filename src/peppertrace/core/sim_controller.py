@@ -1,9 +1,10 @@
-"""A simulated Pepper's arm controllers: follows joint trajectories as pepper_dcm's do.
+"""A simulated Pepper's controllers (arms, head, hands): follows joint trajectories as
+pepper_dcm's do.
 
 No ROS here: the `pepper_sim` node feeds trajectories in and publishes what `step` returns.
 
 Semantics, as ROS's joint_trajectory_controller (which pepper_dcm runs):
-- a trajectory names any subset of one arm's joints; its points' positions are matched to
+- a trajectory names any subset of one controller's joints (an arm, the head, a hand); its points' positions are matched to
   those names and reached at ``start + time_from_start`` (``start`` is the header stamp, or
   now when the stamp is zero);
 - a new trajectory replaces, from now, what is left of the old one for the joints it names
@@ -16,23 +17,39 @@ On top of that the simulated robot is a safe one: positions outside Pepper's lim
 (and counted), so are positions inside the elbow collision zone (`collision_clamped`), no
 joint moves faster than its maximum velocity (counted too), and a motion that would enter the
 collision zone between two points stops at its edge (`collision_limited`), so a command that
-asks too much shows up in the report instead of on a real arm.
+asks too much shows up in the report instead of on a real arm. The head likewise: a requested
+HeadPitch outside the range Aldebaran documents for its HeadYaw is clamped (`head_clamped`),
+and a turn that would take the held pitch out of that range waits (`head_limited`). The hip
+and knee have no controller: Pepper balances on them.
 """
 import math
 
 import numpy as np
 
+from peppertrace.core import head_limits
 from peppertrace.core.command_rule import COLLISION_PAIRS
-from peppertrace.core.pepper import (ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW,
-                                     JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY, REST_POSTURE,
+from peppertrace.core.pepper import (ALL_JOINT_LIMITS, ALL_MAX_VELOCITY, COLLISION_ELBOW_ROLL,
+                                     COLLISION_ELBOW_YAW, HEAD_JOINTS, IMITATED_JOINTS,
+                                     LEFT_ARM_JOINTS, OTHER_JOINTS_AT_REST, REST_POSTURE,
                                      RIGHT_ARM_JOINTS)
 
-ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
-_INDEX = {name: i for i, name in enumerate(ARM_JOINTS)}
+# The joints the simulated robot moves, in the order of `step`'s arrays (the arm joints first).
+JOINTS = IMITATED_JOINTS
+# Its controllers (pepper_dcm's: LeftArm, RightArm, Head, LeftHand, RightHand).
+CONTROLLERS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS, "head": HEAD_JOINTS,
+               "left_hand": ("LHand",), "right_hand": ("RHand",)}
+ARMS = CONTROLLERS
+_NAMES = {"left": ("the left arm", "LeftArm"), "right": ("the right arm", "RightArm"),
+          "head": ("the head", "Head"), "left_hand": ("the left hand", "LeftHand"),
+          "right_hand": ("the right hand", "RightHand")}
+START = {**{n: OTHER_JOINTS_AT_REST[n] for n in JOINTS if n in OTHER_JOINTS_AT_REST},
+         **REST_POSTURE}
+_INDEX = {name: i for i, name in enumerate(JOINTS)}
+_YAW, _PITCH = _INDEX["HeadYaw"], _INDEX["HeadPitch"]
 # Rounding in the float arithmetic of a plan that is exactly at the limit is not a violation.
 _SPEED_TOLERANCE = 1e-9
 # (yaw index, roll index, sign) of the elbow collision limit, as the command rule has it.
-_PAIRS = [(ARM_JOINTS.index(y), ARM_JOINTS.index(r), s) for y, r, s in COLLISION_PAIRS]
+_PAIRS = [(_INDEX[y], _INDEX[r], s) for y, r, s in COLLISION_PAIRS]
 _EDGE = math.nextafter(COLLISION_ELBOW_YAW, 0.0)
 
 
@@ -54,29 +71,38 @@ def _arm_of(name):
 def validate_trajectory(joint_names, points, arm=None):
     """Check a trajectory; return (names tuple, times (n,), positions (n, k)) as floats.
 
-    `points` is a sequence of ``(time_from_start_seconds, positions)``. `arm` ("left" or
-    "right"), when given, is the controller that received it: its joints only.
+    `points` is a sequence of ``(time_from_start_seconds, positions)``. `arm` (a key of
+    CONTROLLERS), when given, is the controller that received it: its joints only.
     Raises TrajectoryRejected with one message naming the first problem found.
     """
     names = tuple(str(n) for n in joint_names)
-    if arm is not None and arm not in ARMS:
-        raise TrajectoryRejected(f"unknown arm '{arm}': use 'left' or 'right'")
+    if arm is not None and arm not in CONTROLLERS:
+        raise TrajectoryRejected(f"unknown controller '{arm}': use one of "
+                                 f"{', '.join(CONTROLLERS)}")
     for name in names:
         if name not in _INDEX:
             raise TrajectoryRejected(
-                f"unknown joint '{name}': an arm controller takes {', '.join(ARM_JOINTS)}")
+                f"unknown joint '{name}': the controllers take {', '.join(JOINTS)} (the hip "
+                "and knee are never commanded: Pepper balances on them)")
     if len(set(names)) != len(names):
         dup = sorted({n for n in names if names.count(n) > 1})
         raise TrajectoryRejected(f"joint {', '.join(dup)} named twice: name each joint once")
     arms = {_arm_of(n) for n in names}
     if len(arms) > 1:
-        raise TrajectoryRejected("joints of both arms in one trajectory: send each arm's joints "
-                                 "to its own controller (LeftArm_controller, RightArm_controller)")
+        parts = ("both arms" if arms == {"left", "right"} else
+                 " and ".join(_NAMES[a][0] for a in sorted(arms)))
+        raise TrajectoryRejected(
+            f"joints of {parts} in one trajectory: send each part's joints to its own "
+            f"controller ({', '.join(_NAMES[a][1] + '_controller' for a in sorted(arms))})")
     if arm is not None and arms and arms != {arm}:
         other = arms.pop()
+        if {other, arm} <= {"left", "right"}:
+            raise TrajectoryRejected(
+                f"{other} arm joints sent to the {arm} arm controller: send them to the "
+                f"{_NAMES[other][1]}_controller")
         raise TrajectoryRejected(
-            f"{other} arm joints sent to the {arm} arm controller: send them to the "
-            f"{'LeftArm' if other == 'left' else 'RightArm'}_controller")
+            f"joints of {_NAMES[other][0]} sent to the {_NAMES[arm][1]}_controller: send them "
+            f"to the {_NAMES[other][1]}_controller")
     points = list(points)
     if points and not names:
         raise TrajectoryRejected(f"trajectory has {len(points)} points but no joint names: "
@@ -113,27 +139,31 @@ def validate_trajectory(joint_names, points, arm=None):
 
 
 class SimController:
-    """The ten arm joints of a simulated Pepper.
+    """The arm, head and hand joints of a simulated Pepper (JOINTS).
 
     ``accept`` takes trajectories (raising TrajectoryRejected for malformed ones, which
     change nothing but the counters); ``step(now)`` moves the joints toward where the
-    trajectories want them at `now` and returns (positions, velocities), each a (10,) array
-    in ARM_JOINTS order. Times are seconds on any one clock (the node uses ROS time).
+    trajectories want them at `now` and returns (positions, velocities), each a (14,) array
+    in JOINTS order (the ten arm joints first). Times are seconds on any one clock (the node uses ROS time).
     """
 
-    def __init__(self, start=REST_POSTURE, limits=JOINT_LIMITS, max_velocity=MAX_VELOCITY):
-        self.lower = np.array([limits[n][0] for n in ARM_JOINTS])
-        self.upper = np.array([limits[n][1] for n in ARM_JOINTS])
-        self.max_velocity = np.array([max_velocity[n] for n in ARM_JOINTS], dtype=float)
-        self.positions = np.clip(np.array([start[n] for n in ARM_JOINTS], dtype=float),
+    def __init__(self, start=START, limits=ALL_JOINT_LIMITS, max_velocity=ALL_MAX_VELOCITY):
+        start = {**START, **start}
+        self.lower = np.array([limits[n][0] for n in JOINTS])
+        self.upper = np.array([limits[n][1] for n in JOINTS])
+        self.max_velocity = np.array([max_velocity[n] for n in JOINTS], dtype=float)
+        self.positions = np.clip(np.array([start[n] for n in JOINTS], dtype=float),
                                  self.lower, self.upper)
-        self.velocities = np.zeros(len(ARM_JOINTS))
+        self.positions[_PITCH] = head_limits.clamp_pitch(self.positions[_YAW],
+                                                         self.positions[_PITCH])
+        self.velocities = np.zeros(len(JOINTS))
         # Per joint: knot times and positions of its plan; None while holding still.
-        self._plans = [None] * len(ARM_JOINTS)
+        self._plans = [None] * len(JOINTS)
         self._holds = self.positions.copy()
         self._last = None
         self.counters = {"received": 0, "accepted": 0, "refused": 0, "clamped": 0,
-                         "speed_limited": 0, "collision_clamped": 0, "collision_limited": 0}
+                         "speed_limited": 0, "collision_clamped": 0, "collision_limited": 0,
+                         "head_clamped": 0, "head_limited": 0}
         self.last_refusal = None
 
     def report(self):
@@ -158,7 +188,7 @@ class SimController:
         now = float(now)
         start = now if not start else float(start)
         if not names and not len(times):
-            names = ARMS[arm] if arm else ()
+            names = CONTROLLERS[arm] if arm else ()
             positions = np.empty((0, len(names)))
         idx = [_INDEX[n] for n in names]
         clamped = np.clip(positions, self.lower[idx], self.upper[idx])
@@ -166,7 +196,9 @@ class SimController:
         self.counters["clamped"] += n_clamped
         n_collision = self._collision_clamp(idx, clamped)
         self.counters["collision_clamped"] += n_collision
-        n_clamped += n_collision
+        n_head = self._head_clamp(idx, clamped)
+        self.counters["head_clamped"] += n_head
+        n_clamped += n_collision + n_head
         absolute = start + times
         future = absolute > now
         for col, j in enumerate(idx):
@@ -202,8 +234,24 @@ class SimController:
                     changed += 1
         return changed
 
+    def _head_clamp(self, idx, rows):
+        """HeadPitch of requested points into the range of their HeadYaw (the current yaw when
+        the trajectory does not name it), in place; returns how many it changed."""
+        if _PITCH not in idx:
+            return 0
+        cp = idx.index(_PITCH)
+        cy = idx.index(_YAW) if _YAW in idx else None
+        changed = 0
+        for row in rows:
+            yaw = row[cy] if cy is not None else self.positions[_YAW]
+            pitch = head_limits.clamp_pitch(yaw, row[cp])
+            if pitch != row[cp]:
+                row[cp] = pitch
+                changed += 1
+        return changed
+
     def desired(self, now):
-        """Where the trajectories want each joint at `now` (within limits), as a (10,) array."""
+        """Where the trajectories want each joint at `now` (within limits), as a JOINTS array."""
         out = self._holds.copy()
         for j, plan in enumerate(self._plans):
             if plan is None:
@@ -217,13 +265,13 @@ class SimController:
         return out
 
     def step(self, now):
-        """Advance to `now`; return (positions, velocities) copies, (10,) each, ARM_JOINTS order."""
+        """Advance to `now`; return (positions, velocities) copies in JOINTS order."""
         now = float(now)
         target = self.desired(now)
         if self._last is None or now <= self._last:
             # No time has passed (first step, or a clock that stood still): nothing may move.
             self._last = now if self._last is None else self._last
-            self.velocities = np.zeros(len(ARM_JOINTS))
+            self.velocities = np.zeros(len(JOINTS))
             return self.positions.copy(), self.velocities.copy()
         dt = now - self._last
         self._last = now
@@ -248,9 +296,23 @@ class SimController:
                 # Started inside the zone (a start pose): the roll moves out at its speed.
                 out = min(float(reach[r]), sign * self.positions[r] - COLLISION_ELBOW_ROLL)
                 new[r] = self.positions[r] - sign * out
+        self._head_step(new, reach)
         self.velocities = (new - self.positions) / dt
         self.positions = new
         return self.positions.copy(), self.velocities.copy()
 
+    def _head_step(self, new, reach):
+        """Keep the head inside the pitch table while it moves: the pitch follows the range
+        where its speed allows, else the turn waits (the old pose was inside its range)."""
+        if head_limits.inside(new[_YAW], new[_PITCH]):
+            return
+        self.counters["head_limited"] += 1
+        pitch = head_limits.clamp_pitch(new[_YAW], new[_PITCH])
+        if abs(pitch - self.positions[_PITCH]) <= reach[_PITCH]:
+            new[_PITCH] = pitch
+        else:
+            new[_YAW] = self.positions[_YAW]
+            new[_PITCH] = head_limits.clamp_pitch(new[_YAW], new[_PITCH])
+
     def positions_dict(self):
-        return {name: float(v) for name, v in zip(ARM_JOINTS, self.positions)}
+        return {name: float(v) for name, v in zip(JOINTS, self.positions)}
