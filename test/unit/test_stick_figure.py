@@ -78,3 +78,20 @@ def test_render_angles_without_forward_kinematics_says_so(monkeypatch):
     monkeypatch.delattr(pepper, "forward_kinematics", raising=False)
     img = stick_figure.render_angles(dict(pepper.REST_POSTURE), W, H)
     assert img.shape == (H, W, 3) and img.std() > 0
+
+
+def test_head_turn_and_open_hand_show_on_the_figure():
+    from peppertrace.core.pepper import REST_POSTURE
+    from peppertrace.io.stick_figure import GAZE
+    straight = stick_figure.render_angles(dict(REST_POSTURE, HeadYaw=0.0, HeadPitch=0.0), W, H)
+    left = stick_figure.render_angles(dict(REST_POSTURE, HeadYaw=1.2, HeadPitch=0.0), W, H)
+    # Front view: the robot's left is on the picture's right.
+    cols_straight = colour_columns(straight, GAZE, 0, W // 2)
+    cols_left = colour_columns(left, GAZE, 0, W // 2)
+    assert cols_left.max() > cols_straight.max() + 10
+    # Without head angles there is no gaze line at all.
+    assert colour_columns(stick_figure.render_angles(dict(REST_POSTURE), W, H), GAZE, 0, W).size == 0
+    closed = stick_figure.render_angles(dict(REST_POSTURE, LHand=0.02), W, H)
+    opened = stick_figure.render_angles(dict(REST_POSTURE, LHand=0.98), W, H)
+    blue = lambda img: np.count_nonzero(np.all(img == COLOURS["L"], axis=2))
+    assert blue(opened) > blue(closed)

@@ -9,10 +9,18 @@ from peppertrace.core.config import check_config
 from peppertrace.core.pepper import ARM_COMMAND_TOPICS
 from . import topics
 
+# The head and hand controllers' topics (pepper_dcm's), beside the arms' in both robots.
+PART_TOPIC_DEFAULTS = {
+    "head_command_topic": topics.HEAD_COMMAND,
+    "left_hand_command_topic": topics.LEFT_HAND_COMMAND,
+    "right_hand_command_topic": topics.RIGHT_HAND_COMMAND,
+}
+
 # config/pepper_sim.yaml (loaded as the pepper_sim node's private parameters).
 PEPPER_SIM_DEFAULTS = {
     "left_command_topic": ARM_COMMAND_TOPICS["left"],    # trajectory_msgs/JointTrajectory in
     "right_command_topic": ARM_COMMAND_TOPICS["right"],
+    **PART_TOPIC_DEFAULTS,                                # head, hands: JointTrajectory in
     "joint_states_topic": topics.JOINT_STATES,                # sensor_msgs/JointState out
     "rate_hz": 50.0,                                      # control and /joint_states rate
     "report_topic": topics.SIM_REPORT,                 # latched std_msgs/String, JSON
@@ -34,6 +42,7 @@ NAOQI_DEFAULTS = {
     "joint_states_topic": topics.JOINT_STATES,
     "left_command_topic": ARM_COMMAND_TOPICS["left"],
     "right_command_topic": ARM_COMMAND_TOPICS["right"],
+    **PART_TOPIC_DEFAULTS,
     "speed_fraction": 1.0,            # the safety rule's speed cap before ALMotion
     "autonomous_life_state": "disabled",   # '' leaves Autonomous Life alone
     "pause_awareness": True,
@@ -102,10 +111,13 @@ def _at_least_40(value):
 DESCRIPTIONS = {
     "left_command_topic": "left arm trajectory_msgs/JointTrajectory in",
     "right_command_topic": "right arm trajectory_msgs/JointTrajectory in",
+    "head_command_topic": "head (HeadYaw, HeadPitch) trajectory_msgs/JointTrajectory in",
+    "left_hand_command_topic": "left hand (LHand) trajectory_msgs/JointTrajectory in",
+    "right_hand_command_topic": "right hand (RHand) trajectory_msgs/JointTrajectory in",
     "joint_states_topic": "sensor_msgs/JointState out (position and velocity)",
     "rate_hz": "control and /joint_states rate",
-    "report_topic": "latched JSON: received, refused, clamped, speed_limited",
-    "stick_figure_topic": "bgr8 image of Pepper's arms, front and side",
+    "report_topic": "latched JSON: received, refused, clamped, speed_limited, head_clamped...",
+    "stick_figure_topic": "bgr8 image of Pepper's arms, head and hands, front and side",
     "stick_figure_rate_hz": "stick figure rate; 0 turns it off",
     "stick_figure_width": "stick figure width, pixels",
     "stick_figure_height": "stick figure height, pixels",

@@ -1,10 +1,11 @@
-"""A stick figure of Pepper's arms, front and side view, drawn with OpenCV (BGR image).
+"""A stick figure of Pepper's arms, head and hands, front and side view, drawn with OpenCV.
 
 The body's proportions are peppertrace.core.figure's, shared with the GUI's widget.
 
 `draw_stick_figure` takes the points of the forward kinematics (torso frame: x forward,
 y left, z up, metres) so that it can be checked with points made by hand;
-`render_angles` runs the forward kinematics first.
+`render_angles` runs the forward kinematics first. The head's "Gaze" point and the hands'
+openness ("LHandOpen", core.figure.head_and_hands) are drawn when the positions hold them.
 """
 import math
 
@@ -12,11 +13,13 @@ import cv2
 import numpy as np
 
 from peppertrace.core.figure import (ARM_POINTS, HALF_WIDTH, HEAD_CENTRE, HEAD_RADIUS, HIP, NECK,
-                                     Z_BOTTOM, Z_TOP, finite_point, view_coordinates)
+                                     Z_BOTTOM, Z_TOP, finite_point, head_and_hands,
+                                     view_coordinates)
 
 # BGR: the left arm blue, the right arm orange, so a mirrored figure is seen at once.
 COLOURS = {"L": (220, 120, 30), "R": (30, 140, 240)}
 BODY = (170, 170, 170)
+GAZE = (90, 220, 90)
 TEXT = (235, 235, 235)
 BACKGROUND = (40, 40, 40)
 
@@ -45,13 +48,18 @@ def draw_stick_figure(positions, width=480, height=240, title=None):
     img = np.full((height, width, 3), BACKGROUND, np.uint8)
     half = width // 2
     cv2.line(img, (half, 0), (half, height - 1), (90, 90, 90), 1)
-    points = {k: finite_point(v) for k, v in dict(positions or {}).items()}
+    given = dict(positions or {})
+    openness = {s: given.get(s + "HandOpen") for s in "LR"}
+    points = {k: finite_point(v) for k, v in given.items() if not k.endswith("HandOpen")}
     thick = max(2, height // 80)
     for i, view in enumerate(("front", "side")):
         project, scale = _projector(view, i * half, half, height)
         cv2.line(img, project(NECK), project(HIP), BODY, thick, cv2.LINE_AA)
         cv2.circle(img, project(HEAD_CENTRE), max(2, int(HEAD_RADIUS * scale)), BODY, thick,
                    cv2.LINE_AA)
+        if points.get("Gaze") is not None:
+            cv2.line(img, project(HEAD_CENTRE), project(points["Gaze"]), GAZE, thick + 1,
+                     cv2.LINE_AA)
         shoulders = [points.get(s + "Shoulder") for s in "LR"]
         if all(s is not None for s in shoulders):
             cv2.line(img, project(shoulders[0]), project(shoulders[1]), BODY, thick, cv2.LINE_AA)
@@ -64,6 +72,11 @@ def draw_stick_figure(positions, width=480, height=240, title=None):
             for p in chain:
                 if p is not None:
                     cv2.circle(img, project(p), thick + 1, COLOURS[side], -1, cv2.LINE_AA)
+            hand, opened = points.get(side + "Hand"), openness[side]
+            if hand is not None and isinstance(opened, (int, float)) and math.isfinite(opened):
+                # An open hand is a wide ring, a closed one a small one.
+                cv2.circle(img, project(hand), int(thick + 2 + 8 * opened), COLOURS[side], 2,
+                           cv2.LINE_8)
         label = view if title is None or i else f"{title} - {view}"
         cv2.putText(img, label, (i * half + 6, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.45, TEXT, 1,
                     cv2.LINE_AA)
@@ -88,9 +101,10 @@ def forward_kinematics_function():
 
 
 def render_angles(angles, width=480, height=240):
-    """Stick figure for a dict of the ten arm angles (radians), via the forward kinematics."""
+    """Stick figure for a dict of joint angles (the arms', radians; the head's and the hands'
+    when given), via the forward kinematics."""
     fk = forward_kinematics_function()
     if fk is None:
         return draw_message("no forward kinematics in peppertrace.core.pepper", width, height)
     clean = {k: float(v) for k, v in angles.items() if math.isfinite(float(v))}
-    return draw_stick_figure(fk(clean), width, height)
+    return draw_stick_figure({**fk(clean), **head_and_hands(clean)}, width, height)

@@ -1,4 +1,4 @@
-"""`pepper_sim` node: a simulated Pepper behind pepper_dcm's arm controller topics.
+"""`pepper_sim` node: a simulated Pepper behind pepper_dcm's arm, head and hand controller topics.
 
 Thin shell around peppertrace.core.sim_controller: trajectories in, /joint_states out at
 `rate_hz`, a latched JSON report of what was refused, clamped and speed-limited, and a stick
@@ -12,12 +12,16 @@ from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Header, String
 from trajectory_msgs.msg import JointTrajectory
 
-from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
-from peppertrace.core.sim_controller import SimController, TrajectoryRejected
+from peppertrace.core.pepper import OTHER_JOINTS_AT_REST
+from peppertrace.core.sim_controller import CONTROLLERS, JOINTS, SimController, TrajectoryRejected
 from peppertrace.io import stick_figure
 from peppertrace.ros.images import bgr_message
 
 REPORT_MIN_INTERVAL_S = 0.2
+# Controller -> its config key (config/pepper_sim.yaml).
+TOPIC_KEYS = {"left": "left_command_topic", "right": "right_command_topic",
+              "head": "head_command_topic", "left_hand": "left_hand_command_topic",
+              "right_hand": "right_hand_command_topic"}
 
 
 class PepperSim:
@@ -25,8 +29,10 @@ class PepperSim:
         self.cfg = cfg
         self.lock = threading.Lock()
         self.ctl = SimController()
-        self.names = list(ARM_JOINTS) + list(OTHER_JOINTS_AT_REST)
-        self.others = list(OTHER_JOINTS_AT_REST.values())
+        # The hip and knee are published at rest: nothing commands them.
+        still = [n for n in OTHER_JOINTS_AT_REST if n not in JOINTS]
+        self.names = list(JOINTS) + still
+        self.others = [OTHER_JOINTS_AT_REST[n] for n in still]
         self.state_pub = rospy.Publisher(cfg["joint_states_topic"], JointState, queue_size=10)
         self.report_pub = rospy.Publisher(cfg["report_topic"], String, queue_size=1, latch=True)
         self.figure_pub = None
@@ -35,28 +41,25 @@ class PepperSim:
         self._reported = None
         self._reported_at = 0.0
         self._fk_warned = False
-        self.subs = [
-            rospy.Subscriber(cfg["left_command_topic"], JointTrajectory, self.on_command,
-                             callback_args="left", queue_size=20),
-            rospy.Subscriber(cfg["right_command_topic"], JointTrajectory, self.on_command,
-                             callback_args="right", queue_size=20),
-        ]
+        self.subs = [rospy.Subscriber(cfg[TOPIC_KEYS[part]], JointTrajectory, self.on_command,
+                                      callback_args=part, queue_size=20)
+                     for part in CONTROLLERS]
 
     def on_command(self, msg, arm):
         now = rospy.get_time()
         points = [(p.time_from_start.to_sec(), p.positions) for p in msg.points]
         stamp = msg.header.stamp.to_sec()
-        topic = self.cfg[f"{arm}_command_topic"]
+        topic = self.cfg[TOPIC_KEYS[arm]]
         with self.lock:
             try:
                 clamped = self.ctl.accept(msg.joint_names, points, now, start=stamp, arm=arm)
             except TrajectoryRejected as exc:
-                rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the arm keeps its "
-                              "current motion)", topic, exc)
+                rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep "
+                              "their current motion)", topic, exc)
                 return
         if clamped:
             rospy.logwarn("pepper_sim clamped %d requested position(s) on %s to Pepper's joint "
-                          "limits", clamped, topic)
+                          "limits (the collision limit, the head pitch table)", clamped, topic)
 
     def publish_report(self, force=False):
         with self.lock:

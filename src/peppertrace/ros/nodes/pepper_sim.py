@@ -8,7 +8,7 @@ import rospy
 
 from peppertrace.core.robot_config import pepper_sim_config
 from peppertrace.ros import params
-from peppertrace.ros.pepper_sim import PepperSim
+from peppertrace.ros.pepper_sim import TOPIC_KEYS, PepperSim
 
 WHERE = "pepper_sim's parameters (config/pepper_sim.yaml)"
 
@@ -24,9 +24,9 @@ def main(argv=None):
         rospy.logfatal("pepper_sim cannot start: %s", exc)
         return 2
     sim = PepperSim(cfg)
-    rospy.loginfo("pepper_sim: Pepper's arms at rest, listening on %s and %s, publishing %s at "
-                  "%g Hz", cfg["left_command_topic"], cfg["right_command_topic"],
-                  cfg["joint_states_topic"], cfg["rate_hz"])
+    rospy.loginfo("pepper_sim: Pepper at rest, listening on %s, publishing %s at %g Hz",
+                  ", ".join(cfg[k] for k in TOPIC_KEYS.values()), cfg["joint_states_topic"],
+                  cfg["rate_hz"])
     sim.spin()
     return 0
 
