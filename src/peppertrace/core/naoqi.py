@@ -1,4 +1,5 @@
-"""What PepperTrace asks of NAOqi: the calls it may use, and arm commands as ALMotion calls.
+"""What PepperTrace asks of NAOqi: the calls it may use, and commands (arms, head, hands:
+HeadYaw, HeadPitch, LHand, RHand by their Pepper names) as ALMotion calls.
 
 No qi here: the NAOqi robot handler (peppertrace.ros.naoqi_robot) performs the calls these
 functions describe, as ``(service, method, args)`` tuples, and the simulated Pepper's NAOqi
@@ -13,7 +14,7 @@ one JointTrajectory's checked ``[(positions, time_from_start)]``:
 """
 import math
 
-from .pepper import ARM_JOINTS, MAX_VELOCITY
+from .pepper import ARM_JOINTS, max_velocity
 
 # The only NAOqi methods PepperTrace calls (present in NAOqi 2.5 and 2.9); docs/robot.md
 # says which are used when.
@@ -46,7 +47,7 @@ def streaming_fraction(names, current, target, seconds, cap=1.0):
         distance = abs(float(goal) - float(now))
         if distance == 0.0:
             continue
-        need = max(need, distance / (max(float(seconds), 1e-6) * MAX_VELOCITY[name]))
+        need = max(need, distance / (max(float(seconds), 1e-6) * max_velocity(name)))
     if not math.isfinite(need):
         need = cap
     return min(max(need, MIN_FRACTION), cap)

@@ -6,8 +6,9 @@ serves them over a real qi session. Behaviour follows NAOqi's documentation wher
 to a client: angles beyond the joint limits or into the elbow collision zone are clamped (and
 counted), no joint moves faster than its maximum, a joint without stiffness does not move,
 ``setState("disabled")`` puts the robot to rest, the interpolations block until done (or until
-a newer command takes their joints over). Only the ten arm joints move; Pepper's other
-joints answer with their rest angles. Every call is recorded (``SimPepper.calls``) so tests
+a newer command takes their joints over). The arms, the head and the hands move (the head
+pitch within the range its yaw allows, core.head_limits: the face checks the same table as
+the command rule); the hip and knee answer with their rest angles and ignore commands. Every call is recorded (``SimPepper.calls``) so tests
 can assert on what a client really sent.
 """
 import functools
@@ -15,13 +16,13 @@ import math
 import threading
 import time
 
-import numpy as np
 
+from peppertrace.core.command_rule import CommandRule
 from peppertrace.core.naoqi import NAOQI_CALLS
-from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
-                                     OTHER_JOINTS_AT_REST, REST_POSTURE, RIGHT_ARM_JOINTS,
-                                     clamp_to_limits)
-from peppertrace.core.sim_controller import SimController
+from peppertrace.core.pepper import (ALL_JOINT_LIMITS, ALL_MAX_VELOCITY, ARM_JOINTS,
+                                     LEFT_ARM_JOINTS, OTHER_JOINTS_AT_REST, REST_POSTURE,
+                                     RIGHT_ARM_JOINTS)
+from peppertrace.core.sim_controller import CONTROLLERS, JOINTS, SimController
 
 BODY = tuple(ARM_JOINTS) + tuple(OTHER_JOINTS_AT_REST)
 CHAINS = {"Body": BODY, "JointActuators": BODY, "Joints": BODY, "LArm": LEFT_ARM_JOINTS,
@@ -30,7 +31,10 @@ CHAINS = {"Body": BODY, "JointActuators": BODY, "Joints": BODY, "LArm": LEFT_ARM
 POSTURES = {"Stand": dict(REST_POSTURE), "StandInit": dict(REST_POSTURE),
             "StandZero": {n: 0.0 for n in ARM_JOINTS}}
 LIFE_STATES = ("solitary", "interactive", "safeguard", "disabled")
-_INDEX = {n: i for i, n in enumerate(ARM_JOINTS)}
+_INDEX = {n: i for i, n in enumerate(JOINTS)}
+_PART = {n: part for part, joints in CONTROLLERS.items() for n in joints}
+# The one rule's clamp (limits, elbow collision, head pitch table) judges every target.
+_CLAMP = CommandRule(1.0)
 
 
 def _names(names):
@@ -85,7 +89,7 @@ class SimPepper:
         self.refused = 0         # calls refused (bad names, NaN...)
         self.clamped = 0         # angles clamped to the limits or the collision limit
         self.ignored = 0         # joint targets dropped because the joint had no stiffness
-        self._generation = {n: 0 for n in ARM_JOINTS}
+        self._generation = {n: 0 for n in JOINTS}
         self._stop = threading.Event()
         self._period = 1.0 / rate_hz
         self._thread = threading.Thread(target=self._run, daemon=True, name="naoqi-sim")
@@ -111,21 +115,15 @@ class SimPepper:
         return [pose.get(n, OTHER_JOINTS_AT_REST.get(n, 0.0)) for n in names]
 
     def _safe_targets(self, names, angles):
-        """Finite angles clamped into the limits (the collision limit too), arm joints only."""
+        """Finite angles clamped into the limits, the collision limit and the head pitch
+        table (a pair's other half as the robot holds it now); moving joints only."""
         values = [float(a) for a in angles]
         if not all(map(math.isfinite, values)):
             self.refused += 1
             raise RuntimeError("ALMotion: angles must be finite numbers")
-        full = np.array([v for v in self.ctl.positions_dict().values()])
-        for name, value in zip(names, values):
-            if name in _INDEX:
-                full[_INDEX[name]] = value
-        safe = clamp_to_limits(full)
-        out = {}
-        for name, value in zip(names, values):
-            if name in _INDEX:
-                out[name] = float(safe[_INDEX[name]])
-                self.clamped += int(abs(out[name] - value) > 1e-12)
+        wanted = {n: v for n, v in zip(names, values) if n in _INDEX}
+        out = _CLAMP.clamp(wanted, self.ctl.positions_dict())
+        self.clamped += sum(abs(out[n] - v) > 1e-12 for n, v in wanted.items())
         return out
 
     def plan(self, per_joint):
@@ -141,8 +139,7 @@ class SimPepper:
                     self.ignored += 1
                     continue
                 self._generation[name] += 1
-                arm = name in LEFT_ARM_JOINTS
-                groups.setdefault((arm, tuple(t for t, _ in points)), []).append(name)
+                groups.setdefault((_PART[name], tuple(t for t, _ in points)), []).append(name)
             for (_, times), names in groups.items():
                 angles = [[a for _, a in per_joint[n]] for n in names]
                 self.ctl.accept(names, [(t, [a[k] for a in angles]) for k, t in enumerate(times)],
@@ -159,22 +156,22 @@ class SimPepper:
             time.sleep(0.01)
 
     def go_to(self, pose, fraction):
-        names = [n for n in ARM_JOINTS if n in pose]
+        names = [n for n in JOINTS if n in pose]
         now_angles = self.angles(names)
         targets = self._safe_targets(names, [pose[n] for n in names])
         per_joint = {}
         for name, start in zip(names, now_angles):
-            seconds = abs(targets[name] - start) / (max(fraction, 1e-3) * MAX_VELOCITY[name])
+            seconds = abs(targets[name] - start) / (max(fraction, 1e-3) * ALL_MAX_VELOCITY[name])
             per_joint[name] = [(max(seconds, 1e-3), targets[name])]
         return self.plan(per_joint)
 
     def hold(self):
         with self.lock:
             now = self.clock()
-            for name in ARM_JOINTS:
+            for name in JOINTS:
                 self._generation[name] += 1
-            self.ctl.accept([], [], now, arm="left")
-            self.ctl.accept([], [], now, arm="right")
+            for part in CONTROLLERS:
+                self.ctl.accept([], [], now, arm=part)
 
     def rest(self):
         self.wait(*self.go_to(REST_POSTURE, 0.3))
@@ -307,8 +304,8 @@ class ALMotion(_Service):
     def getLimits(self, name):
         out = []
         for joint in _names(name):
-            low, high = JOINT_LIMITS.get(joint, (-math.pi, math.pi))
-            out.append([low, high, MAX_VELOCITY.get(joint, 1.0), 1.0])
+            low, high = ALL_JOINT_LIMITS.get(joint, (-math.pi, math.pi))
+            out.append([low, high, ALL_MAX_VELOCITY.get(joint, 1.0), 1.0])
         return out
 
     def stopMove(self):

@@ -4,11 +4,13 @@
 tcp://<ip>:<port> within ``connect_timeout_s`` on a thread of its own, runs the prepare
 sequence (peppertrace.core.naoqi.prepare_plan), seeds the safety rule with the measured
 angles, then posts ``connected``; a refused or silent address posts ``connection_failed``.
-While connected it forwards every arm command (the skeletal model's and the replay's
-JointTrajectory topics) to ALMotion after the one safety rule (peppertrace.core.command_rule)
+While connected it forwards every arm, head and hand command (the skeletal model's and the
+replay's JointTrajectory topics; a topic takes its own controller's joints only, the hip and
+knee never) to ALMotion after the one safety rule (peppertrace.core.command_rule)
 and publishes /joint_states from ``getAngles(names, True)`` at ``rate_hz``. NAOqi going away
 (the session drops, or getAngles does not answer in ``lost_timeout_s``) posts ``robot_lost``.
-DISCONNECT, shutdown and a lost robot stop forwarding first, then stop the arms and undo
+DISCONNECT, shutdown and a lost robot stop forwarding first, then stop the arms, head and
+hands where they are and undo
 the prepare sequence (restore_plan). Which NAOqi call is made when: docs/robot.md.
 """
 import threading
@@ -22,11 +24,19 @@ from peppertrace.core.addresses import SIM_ADDRESS, validate_robot_address
 from peppertrace.core.command_rule import CommandRule
 from peppertrace.core.interfaces import InterfaceError, RobotHandler
 from peppertrace.core.naoqi import MIN_FRACTION, motion_call, prepare_plan, restore_plan
-from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
+from peppertrace.core.pepper import (ARM_JOINTS, IMITATED_JOINTS, JOINT_GROUPS,
+                                     OTHER_JOINTS_AT_REST)
 from peppertrace.core.robot_config import robot_config
 
 WHO = "[Robot Event Handler] naoqi"
 STATE_NAMES = list(ARM_JOINTS) + list(OTHER_JOINTS_AT_REST)
+# Each forwarded topic (its config key) and the joints it may carry: pepper_dcm's controllers.
+PARTS = {"left_command_topic": JOINT_GROUPS["left_arm"][0],
+         "right_command_topic": JOINT_GROUPS["right_arm"][0],
+         "head_command_topic": JOINT_GROUPS["head"][0],
+         "left_hand_command_topic": JOINT_GROUPS["left_hand"][0],
+         "right_hand_command_topic": JOINT_GROUPS["right_hand"][0]}
+_ARM_KEYS = ("left_command_topic", "right_command_topic")
 # Services the prepare sequence may do without (a NAOqi without Autonomous Life, say).
 OPTIONAL = ("ALRobotPosture", "ALAutonomousLife", "ALBasicAwareness")
 
@@ -166,7 +176,7 @@ class NaoqiRobotHandler(RobotHandler):
             self._prepare()
             self._measured = self._get_angles(self.section["call_timeout_s"])
             self._rule = CommandRule(self.section["speed_fraction"])
-            self._rule.seed(dict(zip(ARM_JOINTS, self._measured)))
+            self._rule.seed(dict(zip(STATE_NAMES, self._measured)))
         except _Failed as exc:
             if session is not None:
                 self._restore()
@@ -183,7 +193,8 @@ class NaoqiRobotHandler(RobotHandler):
         self._start_ros()
         self.connected = True
         if not self._stop.is_set():   # a DISCONNECT during the prepare sequence wins
-            rospy.loginfo(f"{WHO}: connected to {url}, prepared, forwarding arm commands")
+            rospy.loginfo(f"{WHO}: connected to {url}, prepared, forwarding arm, head and hand "
+                          "commands")
             self.post("connected")
         reason = self._poll()
         self._stop_forwarding()
@@ -208,9 +219,8 @@ class NaoqiRobotHandler(RobotHandler):
         self._state_pub = rospy.Publisher(s["joint_states_topic"], JointState, queue_size=10)
         with self._cmd_lock:
             self._forwarding = not self._stop.is_set()
-        self._subs = [rospy.Subscriber(s[f"{arm}_command_topic"], JointTrajectory,
-                                       self._on_command, callback_args=arm, queue_size=20)
-                      for arm in ("left", "right")]
+        self._subs = [rospy.Subscriber(s[key], JointTrajectory, self._on_command,
+                                       callback_args=key, queue_size=20) for key in PARTS]
 
     def _poll(self):
         """Publish /joint_states until asked to stop (None) or NAOqi is gone (the reason)."""
@@ -245,17 +255,23 @@ class NaoqiRobotHandler(RobotHandler):
             self._stop.wait(max(0.0, period - (time.monotonic() - started)))
         return None
 
-    def _on_command(self, msg, arm):
+    def _on_command(self, msg, key):
         points = [(list(p.positions), p.time_from_start.to_sec()) for p in msg.points]
         names = list(msg.joint_names)
         with self._cmd_lock:
             if not self._forwarding or not points:
                 return
-            result = self._rule.apply(names, points)
-            if result.refused:
+            # The arm topics have always taken any arm joints; the head and hand topics take
+            # their controller's joints only.
+            foreign = [n for n in names if key not in _ARM_KEYS and n not in PARTS[key]]
+            result = self._rule.apply(names, points) if not foreign else None
+            if result is None or result.refused:
                 self.refused += 1
-                self._warn(f"refused a command on {self.section[f'{arm}_command_topic']}: "
-                           f"{result.reason} (nothing sent to the robot)")
+                reason = (result.reason if result is not None else
+                          f"{', '.join(map(str, foreign[:3]))} do not belong on this topic (it "
+                          f"takes {', '.join(PARTS[key])})")
+                self._warn(f"refused a command on {self.section[key]}: {reason} (nothing "
+                           "sent to the robot)")
                 return
             measured = dict(zip(STATE_NAMES, self._measured or []))
             current = [measured.get(n, result.points[0][0][i]) for i, n in enumerate(names)]
@@ -289,14 +305,14 @@ class NaoqiRobotHandler(RobotHandler):
     def _hold_and_restore(self):
         motion = self._services.get("ALMotion")
         if motion is not None and self._measured:
-            try:   # the arms stop where they are, then the prepare steps are undone
-                arms = self._get_angles(self.section["call_timeout_s"])[:len(ARM_JOINTS)]
+            try:   # the joints stop where they are, then the prepare steps are undone
+                now = dict(zip(STATE_NAMES, self._get_angles(self.section["call_timeout_s"])))
                 # The measured pose can sit on a limit or the collision zone's edge; the hold is
                 # a command like any other, so it goes out clamped by the one rule.
                 rule = self._rule or CommandRule(self.section["speed_fraction"])
-                held = rule.clamp(dict(zip(ARM_JOINTS, arms)), {})
-                arms = [held[n] for n in ARM_JOINTS]
-                call(motion, "setAngles", list(ARM_JOINTS), arms, MIN_FRACTION * 10,
+                held = rule.clamp({n: now[n] for n in IMITATED_JOINTS}, {})
+                call(motion, "setAngles", list(IMITATED_JOINTS),
+                     [held[n] for n in IMITATED_JOINTS], MIN_FRACTION * 10,
                      timeout=self.section["call_timeout_s"])
             except (RuntimeError, TimeoutError) as exc:
                 rospy.logwarn(f"{WHO}: stopping the arms: {exc}")
