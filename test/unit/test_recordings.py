@@ -126,7 +126,10 @@ def test_nothing_outside_data_dir_is_touched(tmp_path):
 def test_selection_kinds_topics_and_errors():
     topics = resolve_selection(["estimated_angles", "measured_angles", "/joint_states", "/x/y"])
     assert topics == ["/pepper_dcm/LeftArm_controller/command",
-                      "/pepper_dcm/RightArm_controller/command", "/peppertrace/joint_angles",
+                      "/pepper_dcm/RightArm_controller/command",
+                      "/pepper_dcm/Head_controller/command",
+                      "/pepper_dcm/LeftHand_controller/command",
+                      "/pepper_dcm/RightHand_controller/command", "/peppertrace/joint_angles",
                       "/joint_states", "/x/y"]
     assert resolve_selection("camera", {"color": "/cam/rgb"})[0] == "/cam/rgb"
     for bad in ["no such kind", "/a//b", "1abc", "/a/../b", "x/y", "estimated_angle"]:

@@ -14,6 +14,9 @@ from . import topics
 DEFAULT_TOPICS = MappingProxyType({
     "left_arm_command": ARM_COMMAND_TOPICS["left"],
     "right_arm_command": ARM_COMMAND_TOPICS["right"],
+    "head_command": topics.HEAD_COMMAND,
+    "left_hand_command": topics.LEFT_HAND_COMMAND,
+    "right_hand_command": topics.RIGHT_HAND_COMMAND,
     "joint_angles": topics.JOINT_ANGLES,
     "joint_states": topics.JOINT_STATES,
     "color": topics.COLOR_IMAGE,
@@ -23,13 +26,19 @@ DEFAULT_TOPICS = MappingProxyType({
 })
 
 KINDS = MappingProxyType({
-    "estimated_angles": ("left_arm_command", "right_arm_command", "joint_angles"),
+    "estimated_angles": ("left_arm_command", "right_arm_command", "head_command",
+                         "left_hand_command", "right_hand_command", "joint_angles"),
     "measured_angles": ("joint_states",),
     "camera": ("color", "color_info", "depth"),
     "skeleton_feed": ("skeleton_feed",),
 })
 
 ARM_COMMAND_ROLES = ("left_arm_command", "right_arm_command")
+# The head's and the hands' controllers, replayed through the rule like the arms. Recordings
+# made before they were imitated lack them, and still hold estimated_angles in full.
+PART_COMMAND_ROLES = {"head": "head_command", "left_hand": "left_hand_command",
+                      "right_hand": "right_hand_command"}
+OPTIONAL_ROLES = frozenset(PART_COMMAND_ROLES.values())
 
 # Each topic is one `rosbag record` process: a cap keeps a RECORD[...] from anyone on the ROS
 # network from starting hundreds (data_logger.max_record_topics changes it).

@@ -14,7 +14,7 @@ from peppertrace.core.addresses import SIM_ADDRESS, parse_port
 from peppertrace.core.commands import Command, CommandError, format_command
 from peppertrace.core.recordings import topic_to_what
 from peppertrace.core.filters import filter_names as _registry
-from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS
+from peppertrace.core.record_topics import DEFAULT_TOPICS, KINDS, OPTIONAL_ROLES
 from peppertrace.gui import messages
 
 RECORD_KINDS = tuple(KINDS)
@@ -297,7 +297,8 @@ def summarise_whats(whats):
     kinds = []
     for kind, roles in KINDS.items():
         parts = [topic_to_what(DEFAULT_TOPICS[r]) for r in roles]
-        if all(p in rest for p in parts):
+        needed = [topic_to_what(DEFAULT_TOPICS[r]) for r in roles if r not in OPTIONAL_ROLES]
+        if all(p in rest for p in needed):
             kinds.append(kind)
             rest = [w for w in rest if w not in parts]
     return kinds + rest
