@@ -212,7 +212,7 @@ def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
 def test_a_realsense_recording_is_refused_while_a_live_camera_publishes(roscore, rospy_node,
                                                                        tmp_path):
     import subprocess
-    from peppertrace.ros.player import _system_state
+    from peppertrace.ros.player_io import _system_state
     from peppertrace.ros.realsense_bag_writer import write_realsense_bag
     path = tmp_path / "data" / "take.bag"
     path.parent.mkdir(parents=True)

@@ -104,7 +104,7 @@ def test_recorded_commands_are_retimed_and_the_replay_clock_waits():
     assert safety.command("/l", list(RIGHT_ARM_JOINTS), [(jump, 0.1)], t=1.2,
                           joints=LEFT_ARM_JOINTS).refused
     note = safety.summary(10.0)
-    assert "1 of 3 arm commands" in note and "slower" in note and "2 command(s) on /l refused" in note
+    assert "1 of 3 robot commands" in note and "slower" in note and "2 command(s) on /l refused" in note
     assert ReplaySafety(0.5, 0.2, REST).summary(1.0) is None
 
 

@@ -21,7 +21,7 @@ class Recording:
     commands_arms: bool
     duration: float
     name: str = ""
-    arm_topics: dict = field(default_factory=dict)   # arm -> recorded command topic
+    arm_topics: dict = field(default_factory=dict)   # part (arm, head, hand) -> recorded topic
     from_joint_states: bool = False                  # arms driven from recorded /joint_states
     command_topics: list = field(default_factory=list)  # more robot command topics (checked)
     camera_recording: bool = False                   # a RealSense .bag: frames on camera topics
@@ -31,11 +31,12 @@ class Recording:
         return str(self.paths[0]) if len(self.paths) == 1 else self.name
 
 
-def arm_vectors(names, positions):
-    """A JointState's (names, positions) -> {arm: 5-vector} for each arm it fully contains."""
+def arm_vectors(names, positions, parts=ARMS):
+    """A JointState's (names, positions) -> {arm: 5-vector} for each arm it fully contains
+    (each part of `parts`, e.g. PARTS for the head and hands too)."""
     index = {n: i for i, n in enumerate(names)}
     out = {}
-    for arm, joints in ARMS.items():
+    for arm, joints in parts.items():
         if all(j in index and index[j] < len(positions) for j in joints):
             q = np.array([positions[index[j]] for j in joints], float)
             if np.all(np.isfinite(q)):

@@ -1,6 +1,6 @@
 """The command rule applied to one replay: the lead-in, the recorded commands, the slow-down.
 
-A replay sends to the arms only what `peppertrace.core.command_rule` lets through. Recorded
+A replay sends to the arms, the head and the hands only what `peppertrace.core.command_rule` lets through. Recorded
 commands that ask for more speed than `replay.speed_fraction` allows are re-timed, and the
 replay's clock waits for them: every later message (arm command or any other topic) is sent
 that much later, so the recording plays slower but whole and in step with itself. What was
@@ -15,10 +15,12 @@ import math
 import numpy as np
 
 from .command_rule import CommandRule, RuleResult
-from .pepper import ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from .pepper import ARM_JOINTS, HEAD_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 from .trajectory import min_jerk_duration, minimum_jerk
 
 ARMS = {"left": LEFT_ARM_JOINTS, "right": RIGHT_ARM_JOINTS}
+# Every part a replay drives, each on its own controller topic: the arms, the head, the hands.
+PARTS = {**ARMS, "head": HEAD_JOINTS, "left_hand": ("LHand",), "right_hand": ("RHand",)}
 
 
 def lead_in_legs(q_now, q_first, rule):
@@ -84,17 +86,17 @@ class ReplaySafety:
 
     # --- the lead-in ---------------------------------------------------------------------
     def lead_in(self, first, rate_hz, min_duration):
-        """(times, [{arm: RuleResult}]) for first = {arm: 5-vector}; arms move together."""
+        """(times, [{part: RuleResult}]) for first = {part: vector} (PARTS); all move together."""
         q_first = {}
         for arm, q in first.items():
-            q_first.update(zip(ARMS[arm], (float(x) for x in q)))
+            q_first.update(zip(PARTS[arm], (float(x) for x in q)))
         times, samples = plan_lead_in(self.lead_rule.last, q_first, self.lead_rule, rate_hz,
                                       min_duration)
         out = []
         for sample, gap in zip(samples, np.diff(np.concatenate([[0.0], times]))):
             step = {}
             for arm in first:
-                joints = list(ARMS[arm])
+                joints = list(PARTS[arm])
                 step[arm] = self.lead_rule.apply(joints, [([sample[j] for j in joints], gap)])
             out.append(step)
         # The replay's speed counts from where the lead-in left the arms.
@@ -134,7 +136,7 @@ class ReplaySafety:
         delay = max([self.delay_s] + [d for _, d in self._pending])
         if self.retimed:
             longer = f" (+{100 * delay / duration_s:.0f} %)" if duration_s > 0 else ""
-            parts.append(f"{self.retimed} of {self.commands} arm commands asked for more than "
+            parts.append(f"{self.retimed} of {self.commands} robot commands asked for more than "
                          f"{self.speed_fraction:g} of Pepper's maximum speed (replay."
                          f"speed_fraction) and were slowed: the replay played {delay:.2f} s "
                          f"slower{longer}")

@@ -1,7 +1,7 @@
 """Replay (spec 5.3: START_REPLAY / STOP_REPLAY): republishes recorded topics at their timing.
 
 Read with the rosbag API and published with rospy in a thread (not `rosbag play`), because
-arm commands must be checked, preceded by a lead-in from the arms' current pose, and
+arm, head and hand commands must be checked, preceded by a lead-in from the current pose, and
 stoppable between any two samples. A recording of /joint_states only is turned into one
 command stream per arm. /joint_states itself is never republished: the robot owns it.
 Every command to the robot goes through the one command rule (core.replay_safety); other
@@ -12,7 +12,6 @@ as the camera: colour, aligned depth and CameraInfo on the camera topics, at the
 pace, so the skeletal model imitates it as it would the live camera.
 """
 import heapq
-import math
 import threading
 import time
 from pathlib import Path
@@ -25,11 +24,12 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from peppertrace.core import recordings as lib
 from peppertrace.core.interfaces import InterfaceError, Player
 from peppertrace.core.pepper import ARM_JOINTS
-from peppertrace.core.record_topics import topic_roles
+from peppertrace.core.record_topics import PART_COMMAND_ROLES, topic_roles
 from peppertrace.core.replay import (ARMS, TRAJECTORY, Recording, arm_vectors, replay_source,
                                      topic_plan)
-from peppertrace.core.replay_safety import ReplaySafety
+from peppertrace.core.replay_safety import PARTS, ReplaySafety
 from peppertrace.ros.bag_info import bag_summary
+from peppertrace.ros.player_io import trajectory_first, wait_for_subscribers
 from peppertrace.ros.camera_replay import check_no_live_camera, play_camera_recording
 from peppertrace.ros.realsense_bag import is_realsense_recording
 
@@ -59,8 +59,10 @@ class BagPlayer(Player):
         self.command_topics = set(command_topics)
         self.never_replay = set(never_replay)
         self.roles = topic_roles(topics)
+        # Every part's controller topic: the arms, the head and the hands (PARTS).
         self.arm_topics = {"left": self.roles["left_arm_command"],
-                           "right": self.roles["right_arm_command"]}
+                           "right": self.roles["right_arm_command"],
+                           **{p: self.roles[r] for p, r in PART_COMMAND_ROLES.items()}}
         self.joint_states_topic = self.roles["joint_states"]
         self.display = display or _quiet
         self.speed_fraction = speed_fraction
@@ -70,7 +72,7 @@ class BagPlayer(Player):
         self.pose_max_age_s = pose_max_age_s
         self.connect_wait_s = connect_wait_s
         self.post = None
-        self._pose = {}             # arm -> (monotonic time, 5-vector) from /joint_states
+        self._pose = {}             # part -> (monotonic time, vector) from /joint_states
         self._pose_lock = threading.Lock()
         self._thread = None
         self._stop = threading.Event()
@@ -92,11 +94,11 @@ class BagPlayer(Player):
     def _on_joint_states(self, msg):
         now = time.monotonic()
         with self._pose_lock:
-            for arm, q in arm_vectors(msg.name, msg.position).items():
+            for arm, q in arm_vectors(msg.name, msg.position, PARTS).items():
                 self._pose[arm] = (now, q)
 
     def current_pose(self):
-        """{arm: 5-vector} of arms heard on /joint_states within pose_max_age_s."""
+        """{part: vector} of the parts heard on /joint_states within pose_max_age_s."""
         now = time.monotonic()
         with self._pose_lock:
             return {a: q for a, (t, q) in self._pose.items() if now - t <= self.pose_max_age_s}
@@ -188,7 +190,7 @@ class BagPlayer(Player):
             missing = arms_needed - set(q_now)
             if missing:
                 raise InterfaceError(
-                    f"the {' and '.join(sorted(missing))} arm's pose is unknown (no "
+                    f"the pose of {', '.join(sorted(missing))} is unknown (no "
                     f"{self.joint_states_topic} in the last {self.pose_max_age_s:g} s): connect "
                     "the robot before replaying arm motion")
         self._stop.clear()
@@ -258,9 +260,9 @@ class BagPlayer(Player):
                     self._arm_pubs[arm] = rospy.Publisher(self.arm_topics[arm], JointTrajectory,
                                                           queue_size=200)
             pubs.update({f"arm:{a}": self._arm_pubs[a] for a in arms})
-            pose = {j: float(v) for arm, q in q_now.items() for j, v in zip(ARMS[arm], q)}
+            pose = {j: float(v) for arm, q in q_now.items() for j, v in zip(PARTS[arm], q)}
             safety = ReplaySafety(self.replay_speed_fraction, self.speed_fraction, pose)
-        self._wait_for_subscribers(pubs)
+        wait_for_subscribers(pubs, self.connect_wait_s, self._stop)
         if self._stop.is_set():
             return False
         try:
@@ -284,7 +286,7 @@ class BagPlayer(Player):
                 if self._stop.wait(max(0.0, t0 + t - period - time.monotonic())):
                     return False
                 for arm, res in step.items():
-                    self._publish(self._arm_pubs[arm], ARMS[arm], res)
+                    self._publish(self._arm_pubs[arm], PARTS[arm], res)
                 # A re-timed sample (the measured pose was outside a limit) delays the rest.
                 t0 += max(res.added_s for res in step.values())
 
@@ -299,7 +301,7 @@ class BagPlayer(Player):
                 return False
             action, detail = plan.get(topic, ("skip", ""))
             if action == "arm":
-                self._replay_command(safety, topic, self._arm_pubs[detail], msg, t, ARMS[detail])
+                self._replay_command(safety, topic, self._arm_pubs[detail], msg, t, PARTS[detail])
             elif action == "command":
                 self._replay_command(safety, topic, pubs[topic], msg, t, ARM_JOINTS)
             elif action == "source" and safety is not None and recording.from_joint_states:
@@ -316,28 +318,14 @@ class BagPlayer(Player):
 
     def _play_camera(self, recording):
         n = play_camera_recording(recording.paths[0], self.roles, self._stop.is_set,
-                                  self._wait_for_subscribers,
+                                  lambda pubs: wait_for_subscribers(pubs, self.connect_wait_s,
+                                                                    self._stop),
                                   lambda text: self.display("INFO", COMPONENT, text))
         self.display("INFO", COMPONENT, f"camera recording {recording.name}: {n} frames played")
         return not self._stop.is_set()
 
-    def _wait_for_subscribers(self, pubs):
-        """Give subscribers that exist now the time to connect (as `rosbag play` waits)."""
-        deadline = time.monotonic() + self.connect_wait_s
-        try:
-            _, subscribers, _ = _system_state()
-        except Exception:  # noqa: BLE001 -- no answer: fall back to a plain short wait
-            self._stop.wait(0.2)
-            return
-        subscribers = dict(subscribers)
-        for pub in pubs.values():
-            want = len(subscribers.get(pub.resolved_name, []))
-            while pub.get_num_connections() < want and time.monotonic() < deadline:
-                if self._stop.wait(0.01):
-                    return
-
     def _first_pose(self, recording, bags):
-        """{arm: first finite 5-vector} of the recording's robot commands or /joint_states."""
+        """{part: first finite vector} of the recording's robot commands or /joint_states."""
         first = {}
         wanted = {t: a for a, t in recording.arm_topics.items()}
         topics = list(wanted) + list(recording.command_topics)
@@ -347,7 +335,7 @@ class BagPlayer(Player):
                 if topics:
                     arms = [wanted[topic]] if topic in wanted else list(ARMS)
                     for arm in arms:
-                        q = _trajectory_first(msg, ARMS[arm])
+                        q = trajectory_first(msg, PARTS[arm])
                         if arm not in first and q is not None:
                             first[arm] = q
                 else:
@@ -372,21 +360,5 @@ class BagPlayer(Player):
         pub.publish(JointTrajectory(joint_names=list(names), points=points))
 
 
-def _trajectory_first(msg, joints):
-    index = {n: i for i, n in enumerate(msg.joint_names)}
-    if not msg.points or not all(j in index for j in joints):
-        return None
-    positions = msg.points[0].positions
-    if len(positions) < len(msg.joint_names):
-        return None
-    q = [positions[index[j]] for j in joints]
-    return q if all(math.isfinite(v) for v in q) else None
-
-
 def _active(path):
     return Path(str(path) + ".active")
-
-
-def _system_state():
-    from peppertrace.ros.data_logger import _master_call
-    return _master_call("getSystemState")
