@@ -4,6 +4,10 @@ gui_commands_topic: /gui/commands
 skeletal_model_feed_topic: /mediapipe/image_feed
 skeletal_model_status_topic: /skeletal_model/status
 joint_angles_topic: /peppertrace/joint_angles
+head_command_topic: /pepper_dcm/Head_controller/command
+left_hand_command_topic: /pepper_dcm/LeftHand_controller/command
+right_hand_command_topic: /pepper_dcm/RightHand_controller/command
+skeletal_model_events_topic: /peppertrace/skeletal_model/events
 joint_states_topic: /joint_states
 state_topic: /peppertrace/state
 demos_topic: /peppertrace/demos

@@ -129,11 +129,28 @@ def measured(t):
     return gesture(max(0.0, t - LAG_S))
 
 
+def parts(t):
+    """HeadYaw, HeadPitch, LHand, RHand of the sample: the head turning and nodding a little
+    toward the waving hand, which opens and closes."""
+    return np.array([0.35 * np.sin(0.8 * t), -0.1 + 0.08 * np.sin(1.3 * t),
+                     0.5 + 0.45 * np.sin(2.0 * t), 0.6])
+
+
+# What the skeletal model reports: the filter and which parts are imitated (the right arm
+# is out of view).
+STATUS = json.dumps({"filter": "one_euro", "enabled": True,
+                     "tracked": {"left_arm": True, "right_arm": False, "head": True,
+                                 "left_hand": True, "right_hand": False}})
+
+
 def fill_history(bridge, seconds, now=None):
     """`seconds` of commanded (30 Hz) and measured (50 Hz) angles ending now, at once."""
     now = time.monotonic() if now is None else now
     for rate, buffer, angles in ((30.0, bridge.commanded, commanded),
-                                 (50.0, bridge.measured, measured)):
+                                 (50.0, bridge.measured, measured),
+                                 (30.0, bridge.parts_commanded, parts),
+                                 (50.0, bridge.parts_measured,
+                                  lambda t: parts(max(0.0, t - LAG_S)))):
         n = int(seconds * rate)
         for k in range(n + 1):
             t = seconds * k / n

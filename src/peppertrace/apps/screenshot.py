@@ -36,7 +36,7 @@ def render(out, size=WINDOW_SIZE, photo=None):
             state, logs = sample.chart_session()
             bridge.state_received.emit(state)
             bridge.demos_received.emit(sample.write_demo_bags(data_dir))
-            bridge.skeletal_status_received.emit('{"filter": "one_euro", "enabled": true}')
+            bridge.skeletal_status_received.emit(sample.STATUS)
             for line in logs:
                 bridge.log_received.emit(line)
             bridge.put_frame(sample.feed_image(photo or sample.PHOTO))

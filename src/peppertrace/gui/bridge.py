@@ -10,11 +10,13 @@ import threading
 
 from PyQt5.QtCore import QObject, pyqtSignal
 
-from peppertrace.core.pepper import ARM_JOINTS
+from peppertrace.core.pepper import ARM_JOINTS, HAND_JOINTS, HEAD_JOINTS
 from peppertrace.gui.buffers import JointBuffer, LatestSlot, buffer_capacity
 
 
 HOLD_MAX = 500   # messages kept for a window that is not there yet (a log box's worth)
+# The head's and the hands' joints, plotted beside the arms (their own buffers).
+PART_JOINTS = HEAD_JOINTS + HAND_JOINTS
 
 
 class Bridge(QObject):
@@ -24,6 +26,8 @@ class Bridge(QObject):
     state_received = pyqtSignal(str)
     demos_received = pyqtSignal(str)
     skeletal_status_received = pyqtSignal(str)
+    #: one line of the skeletal model's events (left_arm_found, person_lost, ...).
+    skeletal_event_received = pyqtSignal(str)
     #: the recorder's latched recent log lines (JSON list), for a window that started late.
     log_history_received = pyqtSignal(str)
     #: (level, text) for problems found in the bridge itself, shown in the log box.
@@ -35,6 +39,10 @@ class Bridge(QObject):
         cap = buffer_capacity(config["plot_window_s"], config["max_sample_rate_hz"])
         self.commanded = JointBuffer(cap, len(ARM_JOINTS))
         self.measured = JointBuffer(cap, len(ARM_JOINTS))
+        # Head and hands (PART_JOINTS): commanded from their controller topics, measured
+        # from /joint_states.
+        self.parts_commanded = JointBuffer(cap, len(PART_JOINTS))
+        self.parts_measured = JointBuffer(cap, len(PART_JOINTS))
         self.frame = LatestSlot()
         self._listeners = []
         # A signal emitted before the window has connected to it is lost, and the latched

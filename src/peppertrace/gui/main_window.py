@@ -11,7 +11,9 @@ from PyQt5.QtWidgets import (QFileDialog, QMainWindow, QScrollArea, QShortcut, Q
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.gui import log_history, model, panels
 from peppertrace.gui.slots import guarded
+from peppertrace.gui.bridge import PART_JOINTS
 from peppertrace.gui.stick_figure import figure_positions
+from peppertrace.gui.tracked import Tracking
 
 STYLE = """
 QMainWindow, QWidget { background: #202124; color: #e0e0e0; }
@@ -40,7 +42,8 @@ class MainWindow(QMainWindow):
         self.current_filter = None
         self.ignore_state = False
         self.redraw_count = 0
-        self._seen = {"commanded": -1, "frame": -1}
+        self._seen = {"commanded": -1, "parts": -1, "frame": -1}
+        self.tracking = Tracking()
         self._closed = False
         self._history_taken = False
         self.shortcuts = dict(config["button_shortcuts"])
@@ -57,6 +60,7 @@ class MainWindow(QMainWindow):
         bridge.state_received.connect(self.on_state_text)
         bridge.demos_received.connect(self.on_demos_text)
         bridge.skeletal_status_received.connect(self.on_skeletal_status)
+        bridge.skeletal_event_received.connect(self.on_skeletal_event)
         bridge.log_history_received.connect(self.on_log_history)
         bridge.problem.connect(self.log_local)
         self.library.command.connect(self.send)
@@ -171,17 +175,33 @@ class MainWindow(QMainWindow):
 
     @guarded
     def on_skeletal_status(self, text):
+        problems = []
+        try:
+            if self.tracking.from_status(text):
+                self._show_tracking()
+        except ValueError as exc:
+            problems.append(str(exc))
         try:
             name = model.skeletal_filter(text)
         except ValueError as exc:
-            # Latched and sent every second: say it when it changes, not each time.
-            if str(exc) != getattr(self, "_status_problem", None):
-                self._status_problem = str(exc)
-                self.log_local("ERROR", f"[GUI] {exc}")
-            return
-        self._status_problem = None
+            problems.append(str(exc))
+            name = None
+        problem = "; ".join(dict.fromkeys(problems)) or None
+        # Latched and sent every second: say it when it changes, not each time.
+        if problem is not None and problem != getattr(self, "_status_problem", None):
+            self.log_local("ERROR", f"[GUI] {problem}")
+        self._status_problem = problem
         if name is not None:
             self.show_filter(name)
+
+    @guarded
+    def on_skeletal_event(self, text):
+        if self.tracking.from_event(text):
+            self._show_tracking()
+
+    def _show_tracking(self):
+        self.tracked_view.show_tracking(self.tracking)
+        self.stick.set_tracked(self.tracking.arms())
 
     def show_filter(self, name):
         """Select the radio button of the filter in use (no command is sent)."""
@@ -276,20 +296,24 @@ class MainWindow(QMainWindow):
         since = now - self.config["plot_window_s"]
         b = self.bridge
         self.plots.update_data(now, b.commanded.snapshot(since), b.measured.snapshot(since))
-        if b.commanded.version != self._seen["commanded"]:
-            self._seen["commanded"] = b.commanded.version
-            self._update_figure(b.commanded.latest())
+        self.part_plots.update_data(now, b.parts_commanded.snapshot(since),
+                                    b.parts_measured.snapshot(since))
+        versions = (b.commanded.version, b.parts_commanded.version)
+        if versions != (self._seen["commanded"], self._seen["parts"]):
+            self._seen["commanded"], self._seen["parts"] = versions
+            self._update_figure(b.commanded.latest(), b.parts_commanded.latest())
         version, frame = b.frame.get()
         if version != self._seen["frame"] and frame is not None:
             self._seen["frame"] = version
             self.feed.set_frame(frame)
         self.redraw_count += 1
 
-    def _update_figure(self, latest):
+    def _update_figure(self, latest, parts=None):
         if latest is None or not np.all(np.isfinite(latest)):
             return
+        extra = {} if parts is None else dict(zip(PART_JOINTS, parts.tolist()))
         try:
-            positions = figure_positions(dict(zip(ARM_JOINTS, latest.tolist())))
+            positions = figure_positions({**dict(zip(ARM_JOINTS, latest.tolist())), **extra})
         except ValueError as exc:
             self.stick.set_message(f"cannot draw the arms: {exc}")
             return

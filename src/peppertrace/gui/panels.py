@@ -10,10 +10,12 @@ from PyQt5.QtWidgets import (QButtonGroup, QCheckBox, QGridLayout, QGroupBox, QH
                              QLineEdit, QPushButton, QRadioButton, QSplitter, QVBoxLayout, QWidget)
 
 from peppertrace.gui import model
+from peppertrace.gui.bridge import PART_JOINTS
 from peppertrace.gui.plots import JointPlots
 from peppertrace.gui.recording_details import RecordingDetails
 from peppertrace.gui.recordings import RecordingsPanel
 from peppertrace.gui.stick_figure import StickFigure
+from peppertrace.gui.tracked import TrackedView
 from peppertrace.gui.widgets import FeedView, LogView, StatusLight
 from peppertrace.io.inputs.keyboard import KeyBindings
 
@@ -187,9 +189,16 @@ def keys_label(w):
 
 
 def middle_column(w):
-    """Camera feed, stick figure and the log box."""
+    """Camera feed, which parts are imitated, stick figure and the log box."""
     w.feed = FeedView()
+    w.tracked_view = TrackedView()
     w.stick = StickFigure()
+    figure = QWidget()
+    figure_lay = QVBoxLayout(figure)
+    figure_lay.setContentsMargins(0, 0, 0, 0)
+    figure_lay.setSpacing(2)
+    figure_lay.addWidget(w.tracked_view)
+    figure_lay.addWidget(w.stick, 1)
     logs = QWidget()
     lay = QVBoxLayout(logs)
     lay.setContentsMargins(0, 0, 0, 0)
@@ -203,15 +212,18 @@ def middle_column(w):
     lay.addLayout(head)
     lay.addWidget(w.log_view)
     middle = QSplitter(Qt.Vertical)
-    for widget, stretch in ((w.feed, 5), (w.stick, 3), (logs, 4)):
+    for widget, stretch in ((w.feed, 5), (figure, 3), (logs, 4)):
         middle.addWidget(widget)
         middle.setStretchFactor(middle.count() - 1, stretch)
     return middle
 
 
 def right_column(w):
-    """Live plots over the recordings library and the selected recording's details."""
+    """Live plots (arms; head and hands) over the recordings library and the selected
+    recording's details."""
     w.plots = JointPlots(w.config["plot_window_s"], w.config["limit_margin_rad"])
+    w.part_plots = JointPlots(w.config["plot_window_s"], w.config["limit_margin_rad"],
+                              joints=PART_JOINTS)
     w.library = RecordingsPanel()
     w.library.setObjectName("library")
     lib = w.library
@@ -238,9 +250,9 @@ def right_column(w):
     details_box = QGroupBox("Selected recording: quality and export")
     QVBoxLayout(details_box).addWidget(w.details)
     right = QSplitter(Qt.Vertical)
-    for part, stretch in ((w.plots, 5), (library_box, 2), (details_box, 2)):
+    for part, stretch in ((w.plots, 5), (w.part_plots, 2), (library_box, 2), (details_box, 2)):
         right.addWidget(part)
         right.setStretchFactor(right.count() - 1, stretch)
     h = w.height()
-    right.setSizes([int(h * 0.54), int(h * 0.23), int(h * 0.23)])
+    right.setSizes([int(h * 0.42), int(h * 0.18), int(h * 0.2), int(h * 0.2)])
     return right

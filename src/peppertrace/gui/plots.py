@@ -8,7 +8,7 @@ import PyQt5.QtCore  # noqa: F401  (pyqtgraph binds to the Qt already imported)
 os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
 import pyqtgraph as pg  # noqa: E402
 
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
+from peppertrace.core.pepper import ARM_JOINTS, joint_limits
 from peppertrace.gui.buffers import at_limit
 
 # One-pixel cosmetic pens: a thicker line is stroked as a polygon, which more than doubles
@@ -23,21 +23,23 @@ _PAD = 0.3  # rad shown beyond each limit, shaded, so a value at a limit is visi
 
 
 class JointPlots(pg.GraphicsLayoutWidget):
-    """Ten small plots, left arm in the left column and right arm in the right column."""
+    """Small plots in two columns: by default the ten arm joints, left arm in the left column
+    and right arm in the right; `joints` (e.g. the head's and the hands') for another set."""
 
-    def __init__(self, window_s, margin, parent=None):
+    def __init__(self, window_s, margin, parent=None, joints=ARM_JOINTS):
         super().__init__(parent)
         pg.setConfigOptions(antialias=False)
+        self.joints = tuple(joints)
         self.window_s = float(window_s)
         self.margin = float(margin)
-        self.lows = np.array([JOINT_LIMITS[j][0] for j in ARM_JOINTS])
-        self.highs = np.array([JOINT_LIMITS[j][1] for j in ARM_JOINTS])
+        self.lows = np.array([joint_limits(j)[0] for j in self.joints])
+        self.highs = np.array([joint_limits(j)[1] for j in self.joints])
         self.redraws = 0
-        self.highlighted = np.zeros(len(ARM_JOINTS), dtype=bool)
+        self.highlighted = np.zeros(len(self.joints), dtype=bool)
         self.setBackground("#101010")
         self.plots, self.commanded_curves, self.measured_curves = [], [], []
-        half = len(ARM_JOINTS) // 2
-        for i, joint in enumerate(ARM_JOINTS):
+        half = (len(self.joints) + 1) // 2
+        for i, joint in enumerate(self.joints):
             row, col = i % half, i // half
             plot = self.addPlot(row=row, col=col)
             self._style(plot, joint, last_row=row == half - 1)
@@ -85,10 +87,10 @@ class JointPlots(pg.GraphicsLayoutWidget):
         ct, cv = commanded
         mt, mv = measured
         cx, mx = ct - now, mt - now
-        for i in range(len(ARM_JOINTS)):
+        for i in range(len(self.joints)):
             self.commanded_curves[i].setData(cx, cv[:, i], connect="finite")
             self.measured_curves[i].setData(mx, mv[:, i], connect="finite")
-        latest = np.full(len(ARM_JOINTS), np.nan)
+        latest = np.full(len(self.joints), np.nan)
         if len(cv):
             latest = cv[-1]
         hit = at_limit(latest, self.lows, self.highs, self.margin)
@@ -103,9 +105,9 @@ class JointPlots(pg.GraphicsLayoutWidget):
         plot = self.plots[i]
         plot.getViewBox().setBackgroundColor(ALERT_BG if on else NORMAL_BG)
         if on:
-            plot.setTitle(f"{ARM_JOINTS[i]}  AT LIMIT", size="8pt", color="#ff6060", bold=True)
+            plot.setTitle(f"{self.joints[i]}  AT LIMIT", size="8pt", color="#ff6060", bold=True)
         else:
-            plot.setTitle(ARM_JOINTS[i], size="8pt", color="#d0d0d0")
-        plot.setToolTip(f"{ARM_JOINTS[i]} is at its limit "
+            plot.setTitle(self.joints[i], size="8pt", color="#d0d0d0")
+        plot.setToolTip(f"{self.joints[i]} is at its limit "
                         f"[{self.lows[i]:.2f}, {self.highs[i]:.2f}] rad" if on else "")
 

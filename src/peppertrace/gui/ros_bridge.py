@@ -14,10 +14,11 @@ import numpy as np
 import rospy
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
 
 from peppertrace.core.pepper import ARM_JOINTS
 from peppertrace.core.topics import log_history_topic
-from peppertrace.gui.bridge import Bridge
+from peppertrace.gui.bridge import PART_JOINTS, Bridge
 from peppertrace.gui.buffers import NameMapper
 from peppertrace.ros.images import image_view
 
@@ -46,6 +47,10 @@ class RosBridge(Bridge):
         super().__init__(config, parent)
         self._cmd_names = NameMapper(ARM_JOINTS)
         self._meas_names = NameMapper(ARM_JOINTS)
+        self._part_names = NameMapper(PART_JOINTS)
+        # The head and hands are commanded on three topics: each message updates its joints,
+        # the others hold their last command (no gaps in their plots).
+        self._part_last = np.full(len(PART_JOINTS), np.nan)
         self._feed_error = None
         self._lock = threading.Lock()
         self._closed = False
@@ -65,7 +70,11 @@ class RosBridge(Bridge):
                              queue_size=50),
             rospy.Subscriber(config["skeletal_model_feed_topic"], Image, self._on_feed,
                              queue_size=1, buff_size=2 ** 24),
-        ]
+            rospy.Subscriber(config["skeletal_model_events_topic"], String,
+                             self._on_skeletal_event, queue_size=20),
+        ] + [rospy.Subscriber(config[key], JointTrajectory, self._on_part_command, queue_size=50)
+             for key in ("head_command_topic", "left_hand_command_topic",
+                         "right_hand_command_topic")]
 
     # ---- ROS threads: fill buffers or emit signals, nothing else ----
     def _on_log(self, msg):
@@ -88,13 +97,28 @@ class RosBridge(Bridge):
         if not self._closed:
             self.deliver("skeletal_status_received", msg.data)
 
+    def _on_skeletal_event(self, msg):
+        if not self._closed:
+            self.deliver("skeletal_event_received", msg.data)
+
+    def _on_part_command(self, msg):
+        if not msg.points:
+            return
+        given = self._part_names.vector(msg.joint_names, msg.points[-1].positions)
+        with self._lock:
+            known = np.isfinite(given)
+            self._part_last[known] = given[known]
+            values = self._part_last.copy()
+        self.parts_commanded.append(time.monotonic(), values)
+
     def _on_commanded(self, msg):
         self.commanded.append(time.monotonic(),
                               self._cmd_names.vector(msg.name, msg.position))
 
     def _on_measured(self, msg):
-        self.measured.append(time.monotonic(),
-                             self._meas_names.vector(msg.name, msg.position))
+        now = time.monotonic()
+        self.measured.append(now, self._meas_names.vector(msg.name, msg.position))
+        self.parts_measured.append(now, self._part_names.vector(msg.name, msg.position))
 
     def _on_feed(self, msg):
         try:
