@@ -1,5 +1,6 @@
 <launch>
-  <!-- A real Pepper's bring-up (spec section 6.2): NAOqi driver plus pepper_dcm's arm controllers.
+  <!-- A real Pepper's bring-up (spec section 6.2): NAOqi driver plus pepper_dcm's
+       arm, head and hand controllers (the hip's Pelvis controller is never commanded).
        Needs naoqi_driver, pepper_robot (pepper_description) and pepper_dcm_robot
        (pepper_dcm_bringup, pepper_control, naoqi_dcm_driver) in the sourced workspace. -->
   <arg name="robot_ip" default="$(optenv NAO_IP 127.0.0.1)"/>

@@ -43,10 +43,10 @@ CONTRACT = (
     (LEFT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (RIGHT_ARM_COMMAND, "trajectory_msgs/JointTrajectory", "skeletal_model, replay"),
     (HEAD_COMMAND, "trajectory_msgs/JointTrajectory (HeadYaw, HeadPitch)", "skeletal_model, replay"),
-    (LEFT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (LHand, 0 closed .. 1 open)",
-     "skeletal_model, replay"),
-    (RIGHT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (RHand, 0 closed .. 1 open)",
-     "skeletal_model, replay"),
+    (LEFT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (LHand, 0 closed .. 1 open; the rule "
+                        "keeps it in the robot's 0.02 .. 0.98)", "skeletal_model, replay"),
+    (RIGHT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (RHand, 0 closed .. 1 open; the rule "
+                         "keeps it in the robot's 0.02 .. 0.98)", "skeletal_model, replay"),
     (JOINT_ANGLES, "sensor_msgs/JointState (the ten commanded angles)", "skeletal_model"),
     (JOINT_STATES, "sensor_msgs/JointState",
      "robot (pepper_sim, or the naoqi handler from ALMotion.getAngles)"),
@@ -67,7 +67,7 @@ CONTRACT = (
     (SKELETAL_STATUS, "std_msgs/String, latched JSON: counts, rates, timings", "skeletal_model"),
     (SKELETAL_ENABLE, "std_srvs/SetBool service", "skeletal_model"),
     (SIM_REPORT, 'std_msgs/String, latched JSON {"refused": n, "clamped": n, '
-                 '"speed_limited": n, ...}', "pepper_sim"),
+                 '"speed_limited": n, "head_clamped": n, ...}', "pepper_sim"),
     (SIM_STICK_FIGURE, "sensor_msgs/Image (bgr8)", "pepper_sim"),
 )
 
