@@ -138,3 +138,38 @@ def test_export_keeps_the_head_curves_inside_the_yaw_table():
     turned = [q["HeadPitch"] for q in points if abs(q["HeadYaw"]) >= DEG(91.4)]
     assert turned and max(turned) <= DEG(13.5) + 1e-9
     assert max(q["RHand"] for q in points) <= 0.98 + 1e-9
+
+
+def test_replay_lead_in_takes_the_head_round_the_bend_of_its_range():
+    from peppertrace.core.replay_safety import ReplaySafety
+    pose = dict(POSE, HeadYaw=DEG(40.0), HeadPitch=DEG(20.0), LHand=0.2)
+    safety = ReplaySafety(1.0, 0.3, pose)
+    times, steps = safety.lead_in({"head": [DEG(119.0), DEG(13.5)], "left_hand": [0.9]},
+                                  50.0, 1.0)
+    checker = RuleChecker(0.3, pose)
+    for step in steps:
+        assert set(step) == {"head", "left_hand"}
+        checker.check(HEAD, step["head"].points)
+        checker.check(["LHand"], step["left_hand"].points)
+        for q, _ in step["head"].points:
+            assert head_limits.inside(q[0], q[1], 1e-9)
+    assert checker.found == [], [str(v) for v in checker.found[:5]]
+    assert [checker.last[j] for j in HEAD] == pytest.approx([DEG(119.0), DEG(13.5)])
+    assert checker.last["LHand"] == pytest.approx(0.9)
+
+
+def test_gui_tracking_from_status_and_events():
+    from peppertrace.gui.tracked import Tracking
+    t = Tracking()
+    assert t.arms() == {"L": True, "R": True}           # not said yet: drawn as imitated
+    assert t.from_status('{"tracked": {"left_arm": true, "right_arm": false, "head": true}}')
+    assert t.parts["right_arm"] is False and t.parts["left_hand"] is None
+    assert t.arms() == {"L": True, "R": False}
+    assert t.from_event("right_arm_found") and t.parts["right_arm"] is True
+    assert not t.from_event("right_arm_found")           # nothing new
+    assert t.from_event("person_lost") and not any(t.parts.values())
+    assert not t.from_status('{"filter": "none"}')       # a model without per-part tracking
+    with pytest.raises(ValueError, match="tracked"):
+        t.from_status('{"tracked": "yes"}')
+    with pytest.raises(ValueError, match="JSON"):
+        t.from_status("not json")
