@@ -219,7 +219,8 @@ class CommandRule:
         return need * (1.0 + _MARGIN) + 1e-8 if need > 0 else 0.0
 
     def route(self, a, b, names):
-        """[b], or [corner waypoint, b] when the straight move a -> b cuts the collision zone."""
+        """[b], or [corner waypoint, b] when the straight move a -> b cuts the collision zone;
+        with a waypoint more where a head move would leave the pitch table (head_rule)."""
         crossing = [p for p in self.pairs if _cuts_zone(a, b, p)]
         if not crossing:
             legs = [b]
