@@ -9,6 +9,8 @@ from hypothesis import strategies as st
 
 from helpers import roslaunch, stop, wait_until
 
+from peppertrace.core.record_topics import KINDS
+
 pytestmark = pytest.mark.ros
 
 WORDS = ["CONNECT", "DISCONNECT", "START_DEMONSTRATE", "STOP_DEMONSTRATE", "RECORD[",
@@ -111,8 +113,9 @@ CRAFTED = [
     ("START_RECORD," + "a" * 4000, "not allowed"),
     ("RECORD[" + ",".join(f"/t{i}" for i in range(600)) + "]", "RECORD names 600"),
     ("RECORD[" + ",".join(f"/fuzz/t{i}" for i in range(33)) + "]", "at most 32"),
+    # estimated_angles is six topics (arms, head, hands, joint angles): 36 in all.
     ("RECORD[estimated_angles," + ",".join(f"/fuzz/t{i}" for i in range(30)) + "]",
-     "33 topics"),
+     f"{len(KINDS['estimated_angles']) + 30} topics"),
     ("CONNECT,1.2.3.4,+9559", "not a whole number"),
     ("CONNECT,1.2.3.4,9_559", "not a whole number"),
     ("CONNECT,1.2.3.4,\u0669\u0665\u0665\u0669", "not a whole number"),
