@@ -141,7 +141,8 @@ class ReplaySafety:
                          f"speed_fraction) and were slowed: the replay played {delay:.2f} s "
                          f"slower{longer}")
         if self.waypoints:
-            parts.append(f"{self.waypoints} move(s) went round the elbow collision zone")
+            parts.append(f"{self.waypoints} move(s) went through a waypoint (round the elbow "
+                         "collision zone, or where the head pitch range bends)")
         for topic, (count, reason) in sorted(self.refused.items()):
             parts.append(f"{count} command(s) on {topic} refused (first: {reason})")
         return "; ".join(parts) + "." if parts else None
