@@ -1,15 +1,15 @@
 """The skeletal_model node: camera frames in, Pepper arm commands out.
 
 Threads: rospy's callbacks only store the newest frame (and count what they replace); one
-worker thread runs the pipeline (peppertrace.io.skeletal) on the newest frame; the main loop
-draws and publishes the image feed at its own rate (the latest frame is shared under a lock)
-and watches for the camera going silent. Nothing is published when a needed landmark is
+worker thread runs the pipeline (peppertrace.io.skeletal) on the newest frame
+(ros/skeletal_frames.py); the main loop publishes the image feed at its own rate
+(ros/skeletal_feed.py) and watches for the camera going silent. Nothing is published when a needed landmark is
 missing, so Pepper's controllers hold the last command.
 
 The rules (depth or world mode, camera lost and back, stale frames, person events, counts
 and timings) are core.camera_session's; images are decoded by ros/images.py and the
 output messages built by ros/messages.py (shared with `peppertrace offline`). This class
-keeps the threads, the subscriptions and the publishing.
+keeps the ROS wiring: publishers, subscriptions, service, callbacks, status and main loop.
 
 Idle (subscribed, no inference, no output) until enabled through the std_srvs/SetBool
 service (the statechart's Demonstrating state calls it), or from start with
@@ -19,7 +19,6 @@ import json
 import threading
 import time
 
-import cv2
 import rospy
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
@@ -27,10 +26,11 @@ from std_srvs.srv import SetBool, SetBoolResponse
 from trajectory_msgs.msg import JointTrajectory
 
 from ..core import commands
-from ..core.camera_session import CameraWatch, DepthModeChooser, FrameStats, resolve_intrinsics
+from ..core.camera_session import CameraWatch, DepthModeChooser, FrameStats
 from ..core.depth import intrinsics_from_matrix
-from .images import ImageProblem, bgr_message, color_pixels, depth_pixels
 from .messages import ArmCommandMessages
+from .skeletal_feed import SkeletalFeed
+from .skeletal_frames import FrameWorker
 
 COMPONENT = "Skeletal Model"
 
@@ -48,7 +48,7 @@ def parse_filter_command(text):
     return cmd.args["name"] if cmd.name == "FILTER" else None
 
 
-class SkeletalModelNode:
+class SkeletalModelNode(FrameWorker):
     def __init__(self, cfg, pipeline=None):
         from peppertrace.io.skeletal import SkeletalPipeline  # MediaPipe: slow import, after config checks
         self.cfg = cfg
@@ -61,10 +61,6 @@ class SkeletalModelNode:
         self._enabled = bool(cfg["start_enabled"])
         self._pending_reset = True
         self._pending_filter = None
-        self._feed_lock = threading.Lock()
-        self._feed = None
-        self._feed_seq = 0
-        self._feed_sent = 0
         self.modes = DepthModeChooser(cfg["depth_wait_s"])
         self.watch = CameraWatch(cfg["camera_timeout_s"], cfg["color_image_topic"])
         self._camera_lock = threading.Lock()
@@ -84,6 +80,7 @@ class SkeletalModelNode:
             c["joint_angles_topic"]: rospy.Publisher(c["joint_angles_topic"], JointState,
                                                      queue_size=10)}
         self.pub_feed = rospy.Publisher(c["skeletal_model_feed_topic"], Image, queue_size=1)
+        self.feed = SkeletalFeed(self.pub_feed, c["min_visibility"])
         self.pub_events = rospy.Publisher(c["events_topic"], String, queue_size=10)
         self.pub_logs = rospy.Publisher(c["system_logs_topic"], String, queue_size=20)
         self.pub_status = rospy.Publisher(c["status_topic"], String, queue_size=1, latch=True)
@@ -141,15 +138,6 @@ class SkeletalModelNode:
     def _on_pair(self, color, depth):
         self._offer(("depth", color, depth, time.monotonic()))
 
-    def _offer(self, item):
-        with self._cond:
-            if not self._enabled:
-                return
-            if self._slot is not None:
-                self.stats["dropped"] += 1
-            self._slot = item   # (mode, color, depth, monotonic receive time)
-            self._cond.notify()
-
     def _on_info(self, msg):
         try:
             intr = intrinsics_from_matrix(list(msg.K))
@@ -185,130 +173,6 @@ class SkeletalModelNode:
             self.log("INFO", "enabled: imitating" if req.data else "disabled: idle")
         return SetBoolResponse(success=True, message="enabled" if req.data else "disabled")
 
-    # --- worker ------------------------------------------------------------------------------
-    def processing_rate(self):
-        return self.frames.processing_rate(time.monotonic(), self._enabled)
-
-    def frame_rate(self):
-        return self.frames.frame_rate()
-
-    def _work(self):
-        while True:
-            with self._cond:
-                while self._slot is None and not self._stop:
-                    self._cond.wait(0.5)
-                if self._stop:
-                    return
-                item, self._slot = self._slot, None
-                reset, self._pending_reset = self._pending_reset, False
-                new_filter, self._pending_filter = self._pending_filter, None
-            try:   # nothing here may stop the worker: a reset or a frame that fails is told
-                if reset:   # a new demonstration starts from where the arms are
-                    self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
-                    self.watch.person = None
-                if new_filter:
-                    try:
-                        self.pipeline.set_filter(new_filter)
-                        self.log("INFO", f"filter set to {new_filter}")
-                    except ValueError as exc:
-                        self.log("ERROR", f"{exc}")
-                self._process(*item)
-            except Exception as exc:  # one bad frame must never stop the node
-                self.report_once(f"error:{type(exc).__name__}", f"frame failed: {exc!r}")
-
-    def _intrinsics(self, width, height):
-        c = self.cfg
-        size = (c["image_width"], c["image_height"])
-        intr, source = resolve_intrinsics(width, height, c["camera_intrinsics"], size,
-                                          self._info_intrinsics, self._info_size)
-        if source == "config scaled" and self.frames.first_time("scaled_intrinsics"):
-            self.log("WARN", f"frames are {width}x{height} but camera_intrinsics are for "
-                             f"{size[0]}x{size[1]}: scaling them; publish CameraInfo or set "
-                             f"image_width/image_height")
-        return intr
-
-    def _set_mode(self, mode):
-        if self.modes.use(mode):
-            if mode == "depth":
-                self.log("INFO", f"mode depth: 3D landmarks from {self.cfg['depth_image_topic']}")
-            else:
-                self.log("INFO", f"mode world: no depth on {self.cfg['depth_image_topic']} for "
-                                 f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
-
-    def _stale(self, arrived):
-        """CameraWatch.stale, counted; also a frame done after a disable. Hold _camera_lock."""
-        if self._enabled and not self.watch.stale(arrived, time.monotonic()):
-            return False
-        self.stats["stale"] += 1
-        return True
-
-    def _process(self, mode, color, depth_msg, received):
-        t_start = time.monotonic()
-        with self._camera_lock:
-            if self._stale(received):
-                return
-        self._set_camera(True)
-        try:
-            img, order = color_pixels(color)
-            depth = scale = None
-            if depth_msg is not None:
-                depth, scale = depth_pixels(depth_msg, img.shape)
-        except ImageProblem as exc:
-            self.report_once(exc.kind, str(exc))
-            return
-        except ValueError as exc:
-            self.report_once("image_size", f"image could not be read ({exc})")
-            return
-        t_converted = time.monotonic()
-        self._set_mode(mode)
-        stamp = color.header.stamp.to_sec() or rospy.get_time()
-        intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
-        res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
-        t_processed = time.monotonic()
-        self.stats["processed"] += 1
-        self.frames.done_at.append(time.monotonic())
-        with self._feed_lock:
-            self._feed = (img, order, res.pose, res.tracked, color.header)
-            self._feed_seq += 1
-        self._handle_result(res, color.header.stamp, received)
-        t_end = time.monotonic()
-        # Seconds per stage; "transport" is camera stamp -> our callback (same clock only).
-        transport = rospy.get_time() - (t_end - received) - stamp
-        inference = self.pipeline.last_inference_s
-        # Running totals: a benchmark divides their change by the change of "processed".
-        self.stats["work_s"] += t_end - t_start
-        self.stats["inference_s"] += inference
-        self.frames.timing.append((transport, t_start - received, t_converted - t_start, inference,
-                             t_processed - t_converted - inference, t_end - t_processed,
-                             t_end - received))
-
-    def _handle_result(self, res, stamp, received):
-        if res.problem:
-            self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
-        if res.command is None:
-            self.stats["untracked"] += 1
-            lost = self.watch.person_lost(res.pose is not None)
-            if lost:
-                self.event(*lost)
-            return
-        with self._camera_lock:   # atomic with camera_lost: no command after it
-            if self._stale(received):
-                return
-            self.publish_command(res.command, stamp)
-        found = self.watch.person_found()
-        if found:
-            self.event(*found)
-
-    def publish_command(self, command, stamp):
-        """The arm commands and joint angles (ros/messages.py, as `peppertrace offline` writes
-        them); nothing for a command with a non-finite value."""
-        messages = self.output.messages(command, stamp, self.frame_rate())
-        for topic, msg in messages:
-            self.publishers[topic].publish(msg)
-        if messages:
-            self.stats["published"] += 1
-            self.frames.latency.append(rospy.get_time() - stamp.to_sec())
-
     # --- main loop: feed, watchdog, status ----------------------------------------------------
     def status(self):
         counts = self.pipeline.counts
@@ -327,27 +191,8 @@ class SkeletalModelNode:
                 "bad_frame_kinds": dict(self.frames.bad_kinds)}
 
     def spin_once(self):
-        self._publish_feed()
+        self.feed.publish(self._enabled)
         self._watch_camera()
-
-    def _publish_feed(self):
-        from peppertrace.io.pose import draw_skeleton
-        with self._feed_lock:
-            if self._feed is None or self._feed_seq == self._feed_sent:
-                return
-            img, order, pose, tracked, header = self._feed
-            self._feed_sent = self._feed_seq
-        if not self._enabled or self.pub_feed.get_num_connections() == 0:
-            return
-        # Only here, at the feed's rate and only with a viewer, is the frame copied for drawing.
-        if order == "bgr":
-            bgr = draw_skeleton(img, pose, self.cfg["min_visibility"], tracked)
-        else:
-            bgr = draw_skeleton(cv2.cvtColor(img, cv2.COLOR_RGB2BGR), pose,
-                                self.cfg["min_visibility"], tracked, copy=False)
-        # The camera's header: a feed image and the command made from it share the stamp, so
-        # a recording can show each command beside the frame it came from.
-        self.pub_feed.publish(bgr_message(bgr, header))
 
     def _watch_camera(self):
         now = time.monotonic()

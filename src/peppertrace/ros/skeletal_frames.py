@@ -1,0 +1,151 @@
+"""The skeletal_model node's worker thread: the newest frame through the pipeline to Pepper.
+
+rospy's callbacks only store the newest frame in a one-frame slot (``_offer``, counting what
+it replaces); the worker thread takes it, decodes it (ros/images.py), runs the pipeline
+(peppertrace.io.skeletal), publishes the arm commands (ros/messages.py) and hands the frame
+to the feed (ros/skeletal_feed.py). The rules on stale frames and person events are
+core.camera_session's.
+
+A mixin of SkeletalModelNode (ros/skeletal_model.py), which owns the publishers, the locks
+and the counters this half uses.
+"""
+import time
+
+import rospy
+
+from ..core.camera_session import resolve_intrinsics
+from .images import ImageProblem, color_pixels, depth_pixels
+
+
+class FrameWorker:
+    """The worker half of SkeletalModelNode: slot, thread loop, one frame's processing."""
+
+    def _offer(self, item):
+        with self._cond:
+            if not self._enabled:
+                return
+            if self._slot is not None:
+                self.stats["dropped"] += 1
+            self._slot = item   # (mode, color, depth, monotonic receive time)
+            self._cond.notify()
+
+    def processing_rate(self):
+        return self.frames.processing_rate(time.monotonic(), self._enabled)
+
+    def frame_rate(self):
+        return self.frames.frame_rate()
+
+    def _work(self):
+        while True:
+            with self._cond:
+                while self._slot is None and not self._stop:
+                    self._cond.wait(0.5)
+                if self._stop:
+                    return
+                item, self._slot = self._slot, None
+                reset, self._pending_reset = self._pending_reset, False
+                new_filter, self._pending_filter = self._pending_filter, None
+            try:   # nothing here may stop the worker: a reset or a frame that fails is told
+                if reset:   # a new demonstration starts from where the arms are
+                    self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
+                    self.watch.person = None
+                if new_filter:
+                    try:
+                        self.pipeline.set_filter(new_filter)
+                        self.log("INFO", f"filter set to {new_filter}")
+                    except ValueError as exc:
+                        self.log("ERROR", f"{exc}")
+                self._process(*item)
+            except Exception as exc:  # one bad frame must never stop the node
+                self.report_once(f"error:{type(exc).__name__}", f"frame failed: {exc!r}")
+
+    def _intrinsics(self, width, height):
+        c = self.cfg
+        size = (c["image_width"], c["image_height"])
+        intr, source = resolve_intrinsics(width, height, c["camera_intrinsics"], size,
+                                          self._info_intrinsics, self._info_size)
+        if source == "config scaled" and self.frames.first_time("scaled_intrinsics"):
+            self.log("WARN", f"frames are {width}x{height} but camera_intrinsics are for "
+                             f"{size[0]}x{size[1]}: scaling them; publish CameraInfo or set "
+                             f"image_width/image_height")
+        return intr
+
+    def _set_mode(self, mode):
+        if self.modes.use(mode):
+            if mode == "depth":
+                self.log("INFO", f"mode depth: 3D landmarks from {self.cfg['depth_image_topic']}")
+            else:
+                self.log("INFO", f"mode world: no depth on {self.cfg['depth_image_topic']} for "
+                                 f"{self.cfg['depth_wait_s']} s, using MediaPipe world landmarks")
+
+    def _stale(self, arrived):
+        """CameraWatch.stale, counted; also a frame done after a disable. Hold _camera_lock."""
+        if self._enabled and not self.watch.stale(arrived, time.monotonic()):
+            return False
+        self.stats["stale"] += 1
+        return True
+
+    def _process(self, mode, color, depth_msg, received):
+        t_start = time.monotonic()
+        with self._camera_lock:
+            if self._stale(received):
+                return
+        self._set_camera(True)
+        try:
+            img, order = color_pixels(color)
+            depth = scale = None
+            if depth_msg is not None:
+                depth, scale = depth_pixels(depth_msg, img.shape)
+        except ImageProblem as exc:
+            self.report_once(exc.kind, str(exc))
+            return
+        except ValueError as exc:
+            self.report_once("image_size", f"image could not be read ({exc})")
+            return
+        t_converted = time.monotonic()
+        self._set_mode(mode)
+        stamp = color.header.stamp.to_sec() or rospy.get_time()
+        intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
+        res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
+        t_processed = time.monotonic()
+        self.stats["processed"] += 1
+        self.frames.done_at.append(time.monotonic())
+        self.feed.offer(img, order, res.pose, res.tracked, color.header)
+        self._handle_result(res, color.header.stamp, received)
+        t_end = time.monotonic()
+        # Seconds per stage; "transport" is camera stamp -> our callback (same clock only).
+        transport = rospy.get_time() - (t_end - received) - stamp
+        inference = self.pipeline.last_inference_s
+        # Running totals: a benchmark divides their change by the change of "processed".
+        self.stats["work_s"] += t_end - t_start
+        self.stats["inference_s"] += inference
+        self.frames.timing.append((transport, t_start - received, t_converted - t_start, inference,
+                             t_processed - t_converted - inference, t_end - t_processed,
+                             t_end - received))
+
+    def _handle_result(self, res, stamp, received):
+        if res.problem:
+            self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
+        if res.command is None:
+            self.stats["untracked"] += 1
+            lost = self.watch.person_lost(res.pose is not None)
+            if lost:
+                self.event(*lost)
+            return
+        with self._camera_lock:   # atomic with camera_lost: no command after it
+            if self._stale(received):
+                return
+            self.publish_command(res.command, stamp)
+        found = self.watch.person_found()
+        if found:
+            self.event(*found)
+
+    def publish_command(self, command, stamp):
+        """The arm commands and joint angles (ros/messages.py, as `peppertrace offline` writes
+        them); nothing for a command with a non-finite value."""
+        messages = self.output.messages(command, stamp, self.frame_rate())
+        for topic, msg in messages:
+            self.publishers[topic].publish(msg)
+        if messages:
+            self.stats["published"] += 1
+            self.frames.latency.append(rospy.get_time() - stamp.to_sec())
