@@ -26,7 +26,7 @@ status_topic: /skeletal_model/status
 start_enabled: false          # the statechart's Demonstrating state enables it
 sync_slop: 0.05               # s between a colour and a depth stamp of one pair
 model: full                   # lite, full or heavy
-inference_threads: null       # null: up to every usable core, one while they are busy
+inference_threads: null       # null: every usable core, or one when measured faster
 min_detection_confidence: 0.5
 min_tracking_confidence: 0.5
 min_visibility: 0.5
@@ -37,6 +37,7 @@ depth_wait_s: 1.0             # no depth for this long: use MediaPipe world land
 filter: mean
 filter_params: {}
 speed_fraction: 0.5
-feed_rate_hz: 15.0
+feed_rate_hz: 10.0           # Hz; a modest rate: each feed image costs the node time
+feed_width: 640               # px; the feed is scaled down before drawing (0: full size)
 camera_timeout_s: 1.0
 command_time_s: 0.0           # 0: one frame period

@@ -54,7 +54,7 @@ def test_stale_frames_are_those_older_than_the_timeout_once_the_camera_is_lost()
     assert w.silent(None, 5.0) is None and w.silent(3.0, 5.0) and not w.silent(2.0, 5.0)
 
 
-def test_frame_stats_rate_reports_and_timing():
+def test_frame_stats_rate_and_reports():
     s = FrameStats()
     assert s.frame_rate() is None
     for k in range(10):
@@ -68,9 +68,6 @@ def test_frame_stats_rate_reports_and_timing():
     s.done_at.extend([0.0, 0.1, 0.2])
     assert s.processing_rate(now=0.3, enabled=True) == pytest.approx(10.0)
     assert s.processing_rate(now=0.3, enabled=False) is None
-    assert s.timing_ms() is None
-    s.timing.append(tuple([0.001] * 7))
-    assert s.timing_ms()["frame"] == {"p50": 1.0, "p95": 1.0, "mean": 1.0}
 
 
 def test_intrinsics_from_the_camera_first_then_the_config_scaled_to_the_frame():

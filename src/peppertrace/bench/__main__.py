@@ -42,7 +42,7 @@ def _meets(value, target):
     except ValueError:
         return ""
     ok = {"<=": value <= limit, "<": value < limit, ">=": value >= limit, ">": value > limit}.get(op)
-    return "" if ok is None else ("ok" if ok else "MISSED")
+    return "" if ok is None else ("MET" if ok else "MISSED")
 
 
 def main(argv=None):
@@ -62,6 +62,13 @@ def main(argv=None):
             traceback.print_exc()
             rows.append((name, f"failed: {exc}", "", None))
         print(f"  {name}: {time.monotonic() - start:.1f} s", file=sys.stderr, flush=True)
+    print_rows(rows)
+    return 0
+
+
+def print_rows(rows):
+    """The table: each figure beside its target and whether it is MET or MISSED."""
+    rows = [(name, value, unit, _target_text(target)) for name, value, unit, target in rows]
     width = max([len(r[0]) for r in rows] + [10])
     print()
     print(f"{'benchmark':<{width}}  {'value':>12}  {'unit':<10}  {'target':<10}  result")
@@ -69,7 +76,6 @@ def main(argv=None):
     for name, value, unit, target in rows:
         shown = f"{value:12.3f}" if isinstance(value, float) else f"{value!s:>12}"
         print(f"{name:<{width}}  {shown}  {unit:<10}  {target or '':<10}  {_meets(value, target)}")
-    return 0
 
 
 if __name__ == "__main__":

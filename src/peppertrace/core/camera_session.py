@@ -11,9 +11,6 @@ import numpy as np
 
 from .depth import intrinsics_from_matrix, scale_intrinsics
 
-TIMING_STAGES = ("transport", "wait", "convert", "inference", "rest", "publish", "frame")
-
-
 def resolve_intrinsics(width, height, camera_matrix, camera_size, own=None, own_size=None):
     """The intrinsics of a width x height frame, and where they came from.
 
@@ -126,7 +123,8 @@ class CameraWatch:
 
 
 class FrameStats:
-    """What the node counts and times: its status topic and `make bench` read these."""
+    """What the node counts and times (stage times: core.stage_timing): its status topic and
+    `make bench` read these."""
 
     def __init__(self):
         self.counts = {"received": 0, "processed": 0, "dropped": 0, "published": 0,
@@ -137,7 +135,6 @@ class FrameStats:
         self.stamps = deque(maxlen=30)      # camera stamps of the latest colour frames
         self.done_at = deque(maxlen=30)     # monotonic end times of the latest inferences
         self.latency = deque(maxlen=300)
-        self.timing = deque(maxlen=300)     # one TIMING_STAGES tuple (s) per frame
 
     def first_time(self, kind):
         """True the first time `kind` is seen: report it then, never again."""
@@ -170,16 +167,6 @@ class FrameStats:
         if len(done) < 3 or not enabled or now - done[-1] > 1.0:
             return None
         return float((len(done) - 1) / (done[-1] - done[0])) if done[-1] > done[0] else None
-
-    def timing_ms(self):
-        """Per stage {p50, p95, mean} in ms over the last frames (TIMING_STAGES), or None."""
-        if not self.timing:
-            return None
-        t = np.array(self.timing) * 1000.0
-        p = np.percentile(t, [50, 95], axis=0)
-        m = t.mean(axis=0)
-        return {name: {"p50": round(float(p[0, i]), 2), "p95": round(float(p[1, i]), 2),
-                       "mean": round(float(m[i]), 2)} for i, name in enumerate(TIMING_STAGES)}
 
     def latency_percentiles(self):
         if not self.latency:

@@ -73,8 +73,9 @@ SCHEMA = {
     "sync_slop": (float, 0.05, "seconds a colour and a depth stamp may differ to pair", positive),
     "model": (str, "full", "MediaPipe pose landmark model: lite, full or heavy", one_of(*MODELS)),
     "inference_threads": ((int, type(None)), None,
-                          "XNNPACK inference threads; null = up to every usable core, one while "
-                          "the cores are busy (live node; offline uses every usable core)",
+                          "XNNPACK inference threads; null = every usable core, or one thread "
+                          "while one is measured faster (live node: README, Speed of the live "
+                          "skeletal model; offline uses every usable core)",
                           _threads_check),
     "min_detection_confidence": (float, 0.5, "MediaPipe person detection threshold",
                                  lambda v: None if 0 <= v <= 1 else "must be in [0, 1]"),
@@ -92,7 +93,12 @@ SCHEMA = {
     "filter_params": (dict, {}, "parameters of the filters, passed to the filter registry"),
     "speed_fraction": (float, 0.5, "fraction of Pepper's joint speed limits commands may use, "
                        "in (0, 1]", fraction),
-    "feed_rate_hz": (float, 15.0, "rate of the skeleton image feed", positive),
+    "feed_rate_hz": (float, 10.0, "rate of the skeleton image feed (drawn and sent only with a "
+                              "viewer; each image costs the node time beside inference)",
+                     positive),
+    "feed_width": (int, 640, "width in pixels the feed image is scaled down to before the "
+                             "skeleton is drawn (0: the camera's width; never scaled up)",
+                   lambda v: None if v >= 0 else "must be 0 or more"),
     "camera_timeout_s": (float, 1.0, "frames missing this long report camera_lost", positive),
     "command_time_s": (float, 0.0,
                        "time_from_start of each arm command; 0 = one frame period", non_negative),

@@ -8,18 +8,25 @@ InferenceCalculator (pose detection and landmarks). The landmarks are bit-identi
 single-threaded ones; only the time changes. We never ask for more threads than the cores
 this process may run on: oversubscribing a core made the heavy model 30x slower.
 
+The thread count is fixed when a graph starts (the tasks API's PoseLandmarker takes none
+either: another count means another graph or landmarker). So the live node builds one graph
+per count at start (building one mid-stream stalls a frame by ~1 s), and a switch costs only
+the restart of tracking (one frame with the person detector); core.thread_choice decides
+from measured frame times which count runs.
+
 Colour conversion uses ``cv2.cvtColor``: a reversed view (``bgr[..., ::-1]``) is accepted
 by MediaPipe but costs a hidden ~9 ms copy a frame at 1280x720.
 """
 import os
 import time
-from collections import deque, namedtuple
+from collections import namedtuple
 from pathlib import Path
 
 import cv2
 import numpy as np
 
 from peppertrace.core.landmarks import REQUIRED_LANDMARKS
+from peppertrace.core.thread_choice import ThreadChooser
 
 MODEL_COMPLEXITY = {"lite": 0, "full": 1, "heavy": 2}
 _MODEL_FILES = {"lite": "pose_landmark_lite.tflite", "full": "pose_landmark_full.tflite",
@@ -73,92 +80,15 @@ def _make_pose_class():
     return _Pose
 
 
-class ThreadChooser:
-    """Chooses between ``many`` XNNPACK threads and one from measured inference times.
-
-    Many threads win on idle cores (full model at 1280x720: 22 ms with 2 threads, 38 ms with
-    one), but XNNPACK waits for its slowest thread at every layer: when other processes hold
-    the cores, each layer waits for a time slice and a frame takes 0.5-1.5 s (measured here
-    with other work on the machine) where one thread takes 50 ms. So: measure both at the
-    start (one window each); run many threads while their median time stays within 1.5x of
-    their baseline and below one thread's (three frames in a row over twice both end it at
-once); otherwise run one thread and probe many again
-    later. A probe gives up at its first frame slower than 1.5x one thread's time, so a failed
-    probe costs one slow frame, and failed probes come ever more rarely (``probe_s``: the
-    first and the longest interval).
-    """
-
-    def __init__(self, many, window=8, probe_s=(5.0, 60.0), clock=time.monotonic):
-        self.many = int(many)
-        self.current = self.many
-        self.window = window
-        self._recent = deque(maxlen=window)
-        self._clock = clock
-        self._probe_min, self._probe_max = probe_s
-        self._probe_interval = self._probe_min
-        self._next_probe = 0.0
-        self._probing = False
-        self.baseline_many = None
-        self.one_s = None
-        self.switches = 0
-
-    def _switch(self, threads, probe_in=None):
-        self.current = threads
-        self._recent.clear()
-        self.switches += 1
-        if threads == 1:
-            self._next_probe = self._clock() + (self._probe_interval if probe_in is None
-                                                else probe_in)
-        else:
-            self._probing = True
-        return threads
-
-    def _failed_probe(self):
-        self._probing = False
-        self._probe_interval = min(2 * self._probe_interval, self._probe_max)
-        return self._switch(1)
-
-    def observe(self, seconds):
-        """One frame's inference time at ``current`` threads -> the threads for the next."""
-        if self.many <= 1:
-            return self.current
-        self._recent.append(seconds)
-        if self._probing and self.one_s is not None and seconds > 1.5 * self.one_s:
-            return self._failed_probe()
-        if (self.current == self.many and not self._probing and self.baseline_many
-                and len(self._recent) >= 3
-                and min(list(self._recent)[-3:]) > 2 * max(self.baseline_many, self.one_s)):
-            return self._switch(1)  # three frames in a row far too slow: no need to wait
-        if len(self._recent) < self.window:
-            return self.current
-        med = float(np.median(self._recent))
-        if self.current == 1:
-            self.one_s = med
-            return self._switch(self.many) if self._clock() >= self._next_probe else 1
-        if self.one_s is None:  # first window: now measure one thread, then probe at once
-            self.baseline_many = med
-            return self._switch(1, probe_in=0.0)
-        if self._probing:
-            self._probing = False
-            if med >= self.one_s:
-                return self._failed_probe()
-            self._probe_interval = self._probe_min
-            self.baseline_many = med
-            return self.many
-        self.baseline_many = min(self.baseline_many, med)
-        if med > 1.5 * self.baseline_many or med > self.one_s:
-            return self._switch(1)
-        return self.many
-
-
 class PoseEstimator:
     """One person's pose per frame, tracking between frames (video mode).
 
     ``model``: lite, full or heavy; ``threads``: XNNPACK threads (None = every usable core,
     capped at the usable cores). ``adaptive`` (live use only): with more than one thread,
-    fall back to one while the cores are busy (ThreadChooser); the landmarks of either
-    thread count are identical, but a switch restarts tracking, so results then depend on
-    the machine's load (the offline command keeps it off to stay reproducible).
+    run whichever of one thread and ``threads`` is faster, measured on the frames
+    themselves (core.thread_choice); the landmarks of either thread count are identical,
+    but a switch restarts tracking, so results then depend on the machine's load (the
+    offline command keeps it off to stay reproducible).
     Raises ValueError for an unknown or uninstalled model.
     """
 
@@ -175,16 +105,20 @@ class PoseEstimator:
         self.threads = usable if threads is None else max(1, min(int(threads), usable))
         self.model = model
         self.max_threads = self.threads
-        self.last_s = 0.0
+        self.last_s = 0.0            # seconds in MediaPipe, the last frame
+        self.last_convert_s = 0.0    # seconds converting its colours for MediaPipe
         options = dict(static_image_mode=static_image_mode,
                        model_complexity=MODEL_COMPLEXITY[model], smooth_landmarks=True,
                        enable_segmentation=False,
                        min_detection_confidence=min_detection_confidence,
                        min_tracking_confidence=min_tracking_confidence)
-        self.chooser = ThreadChooser(self.threads) if adaptive and self.threads > 1 else None
-        # Both graphs are built now: building one mid-stream would stall a frame by ~1 s.
-        counts = (self.threads, 1) if self.chooser else (self.threads,)
+        self.chooser = ThreadChooser((1, self.threads)) if adaptive and self.threads > 1 \
+            else None
+        # Every graph is built now: building one mid-stream would stall a frame by ~1 s.
+        counts = self.chooser.candidates if self.chooser else (self.threads,)
         self._graphs = {n: _make_pose_class()(n, **options) for n in counts}
+        if self.chooser:
+            self.threads = self.chooser.current
         self._pose = self._graphs[self.threads]
         if not self._pose.inference_nodes:
             raise RuntimeError("no InferenceCalculator in MediaPipe's pose graph: this wrapper "
@@ -199,6 +133,7 @@ class PoseEstimator:
         if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] != 3:
             raise ValueError(f"expected a {order.upper()} uint8 image (H, W, 3), got "
                              f"{image.dtype} {image.shape}")
+        t_in = time.perf_counter()
         if order == "bgr":
             rgb = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
         elif order == "rgb":
@@ -210,6 +145,7 @@ class PoseEstimator:
         t0 = time.perf_counter()
         res = self._pose.process(rgb)
         self.last_s = time.perf_counter() - t0
+        self.last_convert_s = t0 - t_in
         if self.chooser is not None:
             threads = self.chooser.observe(self.last_s)
             if threads != self.threads:

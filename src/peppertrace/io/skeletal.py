@@ -5,6 +5,7 @@ world landmarks when there is no depth: "world" mode) -> retargeting -> filter -
 The ROS node, the offline command and the benchmark all run this same function, so what the
 benchmark times and what the offline command writes is what the robot gets.
 """
+import time
 from collections import namedtuple
 
 import numpy as np
@@ -25,6 +26,10 @@ FrameResult.tracked = property(lambda self: self.step.command is not None)
 class SkeletalPipeline:
     """MediaPipe + lifting + ArmPipeline, configured by a checked skeletal config dict."""
 
+    # convert: colours for MediaPipe; inference: MediaPipe; lift: its landmarks to 3D points;
+    # arms: retargeting, filter and safety (ArmPipeline.step).
+    STAGES = ("convert", "inference", "lift", "arms")
+
     def __init__(self, cfg, estimator=None, adaptive_threads=False, warn=None):
         self.cfg = cfg
         # Told once per demonstration when the filter falls back (ArmPipeline.notice).
@@ -40,8 +45,10 @@ class SkeletalPipeline:
         self.arms = None
         self.rate_hz = None
         self.pose = None
-        # Seconds the last frame spent in MediaPipe (for the node's timing report).
+        # Seconds the last frame spent in MediaPipe (for the node's timing report), and in
+        # each stage around it (STAGES).
         self.last_inference_s = 0.0
+        self.last_stages = dict.fromkeys(self.STAGES, 0.0)
         # Check the filter name now, not at the first person in front of the camera.
         self._probe()
 
@@ -89,8 +96,12 @@ class SkeletalPipeline:
         if depth is not None:
             if depth.ndim != 2 or depth.shape[:2] != bgr.shape[:2]:
                 problem = depth_problem(depth, bgr.shape)
+        t0 = time.perf_counter()
         pose = None if problem else self.estimator.process(bgr, order)
-        self.last_inference_s = 0.0 if problem else self.estimator.last_s
+        t1 = time.perf_counter()
+        convert, inference = (0.0, 0.0) if problem else (self.estimator.last_convert_s,
+                                                         self.estimator.last_s)
+        self.last_inference_s = inference
         points = None
         if pose is not None:
             if depth is None:
@@ -105,7 +116,12 @@ class SkeletalPipeline:
                 if not np.any(np.isfinite(points[list(REQUIRED_LANDMARKS), 2])):
                     # Only then is the whole-image check worth its time.
                     problem = depth_problem(depth, bgr.shape)
+        t2 = time.perf_counter()
         step = arms.step(points, t)
+        # lift: also MediaPipe's landmarks unpacked into arrays (PoseEstimator, outside last_s)
+        self.last_stages = {"convert": convert, "inference": inference,
+                            "lift": t2 - t1 + max(0.0, t1 - t0 - convert - inference),
+                            "arms": time.perf_counter() - t2}
         return FrameResult(pose, points, mode, step, problem)
 
     def close(self):

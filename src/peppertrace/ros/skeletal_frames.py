@@ -113,15 +113,21 @@ class FrameWorker:
         self.feed.offer(img, order, res.pose, res.tracked, color.header)
         self._handle_result(res, color.header.stamp, received)
         t_end = time.monotonic()
-        # Seconds per stage; "transport" is camera stamp -> our callback (same clock only).
+        # Seconds per stage (core.stage_timing); "transport" is camera stamp -> our callback
+        # (the same clock only).
         transport = rospy.get_time() - (t_end - received) - stamp
+        parts = getattr(self.pipeline, "last_stages", None) or {}
         inference = self.pipeline.last_inference_s
+        pipeline_s = t_processed - t_converted
+        self.stages.frame(
+            transport=transport, wait=t_start - received, decode=t_converted - t_start,
+            receive=getattr(color, "receive_s", 0.0) + getattr(depth_msg, "receive_s", 0.0),
+            rest=max(0.0, pipeline_s - sum(parts.values(), 0.0) - (0.0 if parts else inference)),
+            publish=t_end - t_processed, frame=t_end - received,
+            **{**parts, "inference": inference})
         # Running totals: a benchmark divides their change by the change of "processed".
         self.stats["work_s"] += t_end - t_start
         self.stats["inference_s"] += inference
-        self.frames.timing.append((transport, t_start - received, t_converted - t_start, inference,
-                             t_processed - t_converted - inference, t_end - t_processed,
-                             t_end - received))
 
     def _handle_result(self, res, stamp, received):
         if res.problem:

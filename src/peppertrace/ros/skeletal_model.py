@@ -28,6 +28,8 @@ from trajectory_msgs.msg import JointTrajectory
 from ..core import commands
 from ..core.camera_session import CameraWatch, DepthModeChooser, FrameStats
 from ..core.depth import intrinsics_from_matrix
+from ..core.stage_timing import StageTimes
+from .image_receive import ReceivedImage
 from .messages import ArmCommandMessages
 from .skeletal_feed import SkeletalFeed
 from .skeletal_frames import FrameWorker
@@ -48,6 +50,15 @@ def parse_filter_command(text):
     return cmd.args["name"] if cmd.name == "FILTER" else None
 
 
+def thread_choice(chooser):
+    """The thread chooser's state for the status (None with a fixed thread count)."""
+    if chooser is None:
+        return None
+    return {"kept": chooser.kept, "measuring": chooser.measuring, "checks": chooser.checks,
+            "measured_ms": {str(n): round(1000.0 * s, 2) for n, s in chooser.measured.items()
+                            if s != float("inf")}}
+
+
 class SkeletalModelNode(FrameWorker):
     def __init__(self, cfg, pipeline=None):
         from peppertrace.io.skeletal import SkeletalPipeline  # MediaPipe: slow import, after config checks
@@ -66,6 +77,7 @@ class SkeletalModelNode(FrameWorker):
         self._camera_lock = threading.Lock()
         self.frames = FrameStats()
         self.stats = self.frames.counts
+        self.stages = StageTimes()
         self._info_intrinsics = None
         self._info_size = None
         self.output = ArmCommandMessages(cfg, live=True)
@@ -80,7 +92,8 @@ class SkeletalModelNode(FrameWorker):
             c["joint_angles_topic"]: rospy.Publisher(c["joint_angles_topic"], JointState,
                                                      queue_size=10)}
         self.pub_feed = rospy.Publisher(c["skeletal_model_feed_topic"], Image, queue_size=1)
-        self.feed = SkeletalFeed(self.pub_feed, c["min_visibility"])
+        self.feed = SkeletalFeed(self.pub_feed, c["min_visibility"], c["feed_width"],
+                                 self.stages.feed)
         self.pub_events = rospy.Publisher(c["events_topic"], String, queue_size=10)
         self.pub_logs = rospy.Publisher(c["system_logs_topic"], String, queue_size=20)
         self.pub_status = rospy.Publisher(c["status_topic"], String, queue_size=1, latch=True)
@@ -89,9 +102,12 @@ class SkeletalModelNode(FrameWorker):
         # buff_size above one frame: rospy reads a message in fewer, larger recv calls.
         # tcp_nodelay: without it Nagle's algorithm can hold a frame's last segment until
         # the previous one is acknowledged (a delayed ACK: tens of ms of latency).
+        # ReceivedImage: the pixels stay in the buffer rospy read (no copy; ros/image_receive.py).
         image_opts = {"queue_size": 2, "buff_size": 2 ** 24, "tcp_nodelay": True}
-        self.sub_color = message_filters.Subscriber(c["color_image_topic"], Image, **image_opts)
-        self.sub_depth = message_filters.Subscriber(c["depth_image_topic"], Image, **image_opts)
+        self.sub_color = message_filters.Subscriber(c["color_image_topic"], ReceivedImage,
+                                                    **image_opts)
+        self.sub_depth = message_filters.Subscriber(c["depth_image_topic"], ReceivedImage,
+                                                    **image_opts)
         self.sync = message_filters.ApproximateTimeSynchronizer(
             [self.sub_color, self.sub_depth], queue_size=5, slop=c["sync_slop"])
         self.sync.registerCallback(self._on_pair)
@@ -104,10 +120,10 @@ class SkeletalModelNode(FrameWorker):
         self.srv = rospy.Service(c["enable_service"], SetBool, self._on_enable)
         self.worker = threading.Thread(target=self._work, name="skeletal_inference", daemon=True)
         self.worker.start()
-        busy = " (one while the cores are busy)"
-        self.log("INFO", f"ready: model {self.pipeline.estimator.model} on "
-                         f"{self.pipeline.estimator.threads} inference thread(s)"
-                         f"{busy if self.pipeline.estimator.chooser else ''}, filter "
+        est = self.pipeline.estimator
+        measured = " (or one, whichever is measured faster)"
+        threads = f"{est.max_threads}{measured}" if est.chooser else est.threads
+        self.log("INFO", f"ready: model {est.model} on {threads} inference thread(s), filter "
                          f"{self.pipeline.filter_name}, "
                          f"{'enabled' if self._enabled else 'idle until enabled'}")
 
@@ -185,10 +201,15 @@ class SkeletalModelNode(FrameWorker):
                 "camera_ok": self.watch.camera_ok, "frame_rate": self.frame_rate(),
                 "processing_fps": self.processing_rate(),
                 "latency_p50_s": p50, "latency_p95_s": p95,
-                "timing_ms": self.frames.timing_ms(), "inference_threads": est.threads,
+                "timing_ms": self.stages.timing_ms(), "inference_threads": est.threads,
                 "thread_switches": est.chooser.switches if est.chooser else 0,
                 "reported": sorted(self.frames.reported),
-                "bad_frame_kinds": dict(self.frames.bad_kinds)}
+                "bad_frame_kinds": dict(self.frames.bad_kinds),
+                # Work outside inference, per stage (core.stage_timing: target < 10%), and
+                # the stage totals since start for a benchmark's before/after difference.
+                "overhead": self.stages.overhead(),
+                "stage_totals_s": {**self.stages.totals, "frames": self.stages.frames},
+                "thread_choice": thread_choice(est.chooser)}
 
     def spin_once(self):
         self.feed.publish(self._enabled)

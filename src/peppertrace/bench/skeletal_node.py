@@ -1,0 +1,342 @@
+"""The real skeletal_model node against a real master, fed like a camera (issue 15).
+
+This process is the camera (colour, aligned depth and CameraInfo at 30 fps) and a viewer of
+the skeleton feed (as the GUI is, so the node draws it). Inference alone is measured first in
+the same run, on the same frames, at one thread and at every core; the node is compared with
+the better one:
+
+- processed fps against min(feed rate, best inference alone fps): target >= 0.95;
+- frames dropped over the long run (full model, 1280x720: 60 s, ``long_seconds``): target 0;
+- latency (image stamp -> JointState arrival) p95 against inference alone p95 + 33 ms;
+- the node's work outside inference (its status "overhead", core.stage_timing): < 10%;
+- the thread chooser (core.thread_choice) against fixed thread counts, as the node's
+  capacity (1 / per-frame work): on the machine as it is against a fixed 2 threads, and with
+  a CPU burner (one busy process this benchmark starts) against a fixed 1 thread: >= 0.95.
+
+Timings on a shared machine mean little alone: the load average and the CPU of the node, the
+feeder and the rest of the machine are printed with them. ``python -m
+peppertrace.bench.skeletal_node --long-seconds 20`` shortens the long run (then its drop
+figure is not the 60-s target's); ``make bench`` takes PEPPERTRACE_BENCH_NODE_SECONDS.
+"""
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from peppertrace.core import topics
+from peppertrace.bench.skeletal import REPO, _in_child, _ROWS_MARK, _time_each, load_frames
+
+# (model, size, long run?): the issue's rows.
+RUNS = (("full", (1280, 720), True), ("lite", (640, 480), False), ("heavy", (1280, 720), False))
+LONG_S = 60.0
+BURN = "while True: pass"
+
+
+def _proc_cpu_s(pid):
+    """CPU seconds (user + system) a process has used, from /proc."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _self_cpu_s():
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+def _machine_busy_s():
+    """CPU seconds the whole machine has been busy (every process, every core)."""
+    with open("/proc/stat") as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    return (sum(v[:8]) - v[3] - v[4]) / os.sysconf("SC_CLK_TCK")
+
+
+def _load():
+    return "/".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def inference_alone(model, imgs, threads):
+    """(fps, p95 ms) of PoseEstimator.process alone on ``imgs`` (no ROS, no feeder)."""
+    from peppertrace.io.pose import PoseEstimator
+    with PoseEstimator(model, threads) as est:
+        t = _time_each(lambda i, f: est.process(f), imgs)
+    return 1.0 / float(np.mean(t)), 1000.0 * float(np.percentile(t, 95))
+
+
+class Feeder:
+    """This process as the camera, and as a viewer of the node's skeleton feed."""
+
+    def __init__(self):
+        import rospy
+        from sensor_msgs.msg import CameraInfo, Image, JointState
+        from std_msgs.msg import String
+        self.rospy = rospy
+        self.arrivals = []  # (arrival time, image stamp) of each JointState
+        self.feed_images = 0
+        self.status = {}
+        rospy.Subscriber(topics.JOINT_ANGLES, JointState, lambda m: self.arrivals.append(
+            (rospy.get_time(), m.header.stamp.to_sec())))
+        rospy.Subscriber(topics.SKELETAL_STATUS, String,
+                         lambda m: self.status.update(json.loads(m.data)))
+        rospy.Subscriber(topics.SKELETON_FEED, Image, self._on_feed, queue_size=1)
+        self.pub_c = rospy.Publisher(topics.COLOR_IMAGE, Image, queue_size=2)
+        self.pub_d = rospy.Publisher(topics.DEPTH_IMAGE, Image, queue_size=2)
+        self.pub_i = rospy.Publisher(topics.CAMERA_INFO, CameraInfo, queue_size=2)
+
+    def _on_feed(self, msg):
+        self.feed_images += 1
+
+    def wait_for_node(self, node, timeout=90.0):
+        deadline = time.monotonic() + timeout
+        while (self.pub_c.get_num_connections() == 0 or self.pub_d.get_num_connections() == 0
+               or not self.status):
+            if time.monotonic() > deadline or node.poll() is not None:
+                raise RuntimeError("the skeletal model node did not start and subscribe")
+            time.sleep(0.1)
+
+    def fresh_status(self, after):
+        """The first status published after monotonic time ``after`` (1 Hz)."""
+        while time.monotonic() < after:
+            time.sleep(0.05)
+        self.status.clear()
+        deadline = time.monotonic() + 5.0
+        while not self.status and time.monotonic() < deadline:
+            time.sleep(0.05)
+        return dict(self.status)
+
+    def feed(self, imgs, size, fps, seconds):
+        """Publish for ``seconds``; returns (frames sent, wall seconds, feeder CPU seconds)."""
+        from ..core.depth import Intrinsics
+        from ..ros.camera_publisher import camera_info_msg
+        from sensor_msgs.msg import Image
+        rospy = self.rospy
+        w, h = size
+        dmsg = Image(height=h, width=w, encoding="16UC1", is_bigendian=0, step=2 * w,
+                     data=np.full((h, w), 2500, np.uint16).tobytes())
+        msgs = [Image(height=h, width=w, encoding="bgr8", is_bigendian=0, step=3 * w,
+                      data=f.tobytes()) for f in imgs]
+        intr = Intrinsics(0.7 * w, 0.7 * w, w / 2, h / 2)
+        cpu0, start = _self_cpu_s(), time.monotonic()
+        n = 0
+        while time.monotonic() - start < seconds:
+            time.sleep(max(0.0, start + n / fps - time.monotonic()))
+            stamp = rospy.Time.now()
+            c = msgs[n % len(msgs)]
+            c.header.stamp = dmsg.header.stamp = stamp
+            self.pub_i.publish(camera_info_msg(intr, w, h, stamp, "cam"))
+            self.pub_d.publish(dmsg)
+            self.pub_c.publish(c)
+            n += 1
+        return n, time.monotonic() - start, _self_cpu_s() - cpu0
+
+
+def measure(feeder, node, imgs, size, fps, seconds, warmup_s=2.0):
+    """Feed the running node for ``seconds`` (after ``warmup_s`` not counted): a dict."""
+    if warmup_s:
+        feeder.feed(imgs, size, fps, warmup_s)
+    before = feeder.fresh_status(time.monotonic())
+    busy0, node0, feed0 = _machine_busy_s(), _proc_cpu_s(node.pid), feeder.feed_images
+    t_start = feeder.rospy.get_time()
+    feeder.arrivals.clear()
+    sent, wall, feeder_cpu = feeder.feed(imgs, size, fps, seconds)
+    node_cpu = _proc_cpu_s(node.pid) - node0
+    others = max(0.0, _machine_busy_s() - busy0 - node_cpu - feeder_cpu)
+    after = feeder.fresh_status(time.monotonic() + 1.2)  # counts of the last frames too
+    d = {k: after.get(k, 0) - before.get(k, 0)
+         for k in ("received", "processed", "dropped", "work_s", "inference_s")}
+    t0, t1 = before.get("stage_totals_s") or {}, after.get("stage_totals_s") or {}
+    stage_s = {k: (t1.get(k, 0.0) - t0.get(k, 0.0)) / max(1, t1.get("frames", 0)
+                                                           - t0.get("frames", 0)) for k in t1}
+    lat = np.array([(a - s) * 1000 for a, s in feeder.arrivals if s >= t_start])
+    done = max(d["processed"], 1)
+    return {"sent": sent, "wall": wall, **d, "fps": d["processed"] / wall,
+            "work_ms": 1000.0 * d["work_s"] / done, "infer_ms": 1000.0 * d["inference_s"] / done,
+            "lat": lat, "stage_s": stage_s, "status": after,
+            "feed_fps": (feeder.feed_images - feed0) / wall,
+            "cpu": tuple(round(100.0 * c / wall, 1) for c in (node_cpu, feeder_cpu, others))}
+
+
+def _pct(lat, q):
+    return round(float(np.percentile(lat, q)), 1) if len(lat) else None
+
+
+def node_rows(tag, m, fps, alone, long):
+    """The rows of one measured run ``m`` against inference alone ``alone`` (fps, p95, n)."""
+    from peppertrace.core.stage_timing import OVERHEAD_TARGET, overhead_share
+    alone_fps, alone_p95, threads = alone
+    over = overhead_share(m["stage_s"]) if m["stage_s"] else {"share": None, "stages_ms": {}}
+    st = m["status"]
+    parts = ", ".join(f"{k} {v:.2f}" for k, v in over["stages_ms"].items() if v >= 0.005)
+    return [
+        (f"{tag} processed_fps (inference alone {alone_fps:.1f} fps, {threads} threads)",
+         round(m["fps"], 1), "fps", None),
+        (f"{tag} node / min(feed, best inference alone)",
+         round(m["fps"] / min(fps, alone_fps), 3), "ratio", ">= 0.95"),
+        (f"{tag} dropped (of {m['sent']} sent, {m['received']} received)", m["dropped"],
+         "frames", "<= 0" if long else None),
+        (f"{tag} latency_p50", _pct(m["lat"], 50), "ms", None),
+        (f"{tag} latency_p95 (inference alone p95 {alone_p95:.1f} + 33)", _pct(m["lat"], 95),
+         "ms", f"<= {alone_p95 + 33:.1f}"),
+        (f"{tag} outside inference / inference ({parts} ms)", over["share"], "ratio",
+         f"< {OVERHEAD_TARGET:g}"),
+        (f"{tag} per-frame work mean (inference mean)",
+         f"{m['work_ms']:.1f} ({m['infer_ms']:.1f})", "ms", None),
+        (f"{tag} threads now, switches, measured ms",
+         f"{st.get('inference_threads')}, {st.get('thread_switches')}, "
+         f"{(st.get('thread_choice') or {}).get('measured_ms')}", "", None),
+        (f"{tag} cpu node / feeder / rest of machine; feed images",
+         f"{' / '.join(map(str, m['cpu']))}; {m['feed_fps']:.1f}/s", "% core", None),
+    ]
+
+
+class Node:
+    """One skeletal_model node process with the given private parameters."""
+
+    def __init__(self, env, tmp, feeder, name, *params):
+        self.log = open(Path(tmp) / f"skeletal_{name}.log", "w")
+        self.proc = subprocess.Popen(
+            [sys.executable, str(REPO / "nodes" / "skeletal_model"), "_start_enabled:=true",
+             *params], env=env, stdout=self.log, stderr=subprocess.STDOUT,
+            start_new_session=True)
+        self.pid = self.proc.pid
+        feeder.status.clear()
+        feeder.wait_for_node(self.proc)
+
+    def poll(self):
+        return self.proc.poll()
+
+    def close(self):
+        self.proc.terminate()
+        try:
+            self.proc.wait(10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+        self.log.close()
+
+
+def _burner():
+    return subprocess.Popen([sys.executable, "-c", BURN], start_new_session=True)
+
+
+def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0):
+    from peppertrace.io.pose import available_models, usable_cores
+    from ._ros import private_master
+    installed = available_models()
+    runs = [r for r in RUNS if r[0] in installed]
+    cores = usable_cores()
+    counts = sorted({1, cores})
+    frames = {size: load_frames(int(fps * 2), size) for _, size, _ in runs}
+    rows = [("skeletal node bench: load average 1/5/15 min at start", _load(), "", None)]
+    alone = {}
+    for model, size, _ in runs:
+        timed = {n: inference_alone(model, frames[size][:30], n) for n in counts}
+        best = max(counts, key=lambda n: timed[n][0])
+        alone[model, size] = (*timed[best], best)
+        rows.append((f"skeletal inference alone {model} {size[0]}x{size[1]} fps by threads",
+                     ", ".join(f"{n}: {timed[n][0]:.1f} (p95 {timed[n][1]:.1f} ms)"
+                               for n in counts), "", None))
+    with private_master() as (env, tmp):
+        env = dict(env, PYTHONPATH=os.pathsep.join(
+            p for p in (str(REPO / "src"), os.environ.get("PYTHONPATH")) if p))
+        import rospy
+        rospy.init_node("bench_skeletal", anonymous=True, disable_signals=True)
+        feeder = Feeder()
+        chooser = {}
+        for model, size, long in runs:
+            node = Node(env, tmp, feeder, model, f"_model:={model}")
+            try:
+                dur = long_seconds if long else seconds
+                m = measure(feeder, node, frames[size], size, fps, dur)
+                tag = f"skeletal node {model} {size[0]}x{size[1]} fed {fps:.0f} fps {dur:.0f} s"
+                rows += node_rows(tag, m, fps, alone[model, size], long)
+                if long and cores > 1:   # the chooser's own comparison runs, same node
+                    chooser["idle"] = measure(feeder, node, frames[size], size, fps,
+                                              compare_seconds)
+                    burner = _burner()
+                    try:
+                        chooser["busy"] = measure(feeder, node, frames[size], size, fps,
+                                                  compare_seconds, warmup_s=4.0)
+                    finally:
+                        burner.kill()
+                        burner.wait()
+                    chooser["size"] = size
+            finally:
+                node.close()
+        if chooser:
+            rows += _compare_rows(env, tmp, feeder, chooser, cores, fps, compare_seconds)
+    rows.append(("skeletal node bench: load average 1/5/15 min at end", _load(), "", None))
+    return rows
+
+
+def _compare_rows(env, tmp, feeder, chooser, cores, fps, seconds):
+    """Fixed thread counts on the same frames: 2 (all cores) as is, 1 with the burner."""
+    size = chooser["size"]
+    imgs = load_frames(int(fps * 2), size)
+    fixed = {}
+    for cond, threads in (("idle", cores), ("busy", 1)):
+        node = Node(env, tmp, feeder, f"fixed{threads}", "_model:=full",
+                    f"_inference_threads:={threads}")
+        burner = _burner() if cond == "busy" else None
+        try:
+            fixed[cond] = measure(feeder, node, imgs, size, fps, seconds,
+                                  warmup_s=4.0 if burner else 2.0)
+        finally:
+            if burner:
+                burner.kill()
+                burner.wait()
+            node.close()
+    rows = []
+    for cond, threads, what in (("idle", cores, "machine as it is"),
+                                ("busy", 1, "with a CPU burner")):
+        a, f = chooser[cond], fixed[cond]
+        tag = f"skeletal node full {size[0]}x{size[1]} {what}: chooser vs fixed {threads}"
+        rows += [
+            (f"{tag} capacity (1 / per-frame work) {1000 / a['work_ms']:.1f} vs "
+             f"{1000 / f['work_ms']:.1f} fps", round(f["work_ms"] / a["work_ms"], 3), "ratio",
+             ">= 0.95"),
+            (f"{tag} processed fps {a['fps']:.1f} vs {f['fps']:.1f}",
+             round(a["fps"] / max(f["fps"], 1e-9), 3), "ratio", ">= 0.95"),
+            (f"{tag} latency p95 {_pct(a['lat'], 95)} vs {_pct(f['lat'], 95)}; rest of "
+             f"machine {a['cpu'][2]} vs {f['cpu'][2]} % core; chooser threads "
+             f"{a['status'].get('inference_threads')}", "", "", None),
+        ]
+    return rows
+
+
+def bench_skeletal_node():
+    """The real node fed like a camera (module text); in a child process, as rospy allows
+    one node per process and another benchmark may have made this one's."""
+    long_s = float(os.environ.get("PEPPERTRACE_BENCH_NODE_SECONDS", LONG_S))
+    return _in_child("node", {"long_seconds": long_s}, module=__name__, timeout=900)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["--rows"]:
+        rows = {"node": _node_bench}[argv[1]](**json.loads(argv[2]))
+        print(_ROWS_MARK + json.dumps(rows), flush=True)
+        return 0
+    parser = argparse.ArgumentParser(prog="python -m peppertrace.bench.skeletal_node",
+                                     description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--long-seconds", type=float, default=LONG_S,
+                        help="the full 1280x720 run's length (the drop target is over 60 s)")
+    parser.add_argument("--seconds", type=float, default=8.0, help="the other runs' length")
+    parser.add_argument("--compare-seconds", type=float, default=10.0,
+                        help="each thread-chooser comparison run's length")
+    args = parser.parse_args(argv)
+    os.environ.setdefault("GLOG_minloglevel", "2")
+    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds)
+    from peppertrace.bench.__main__ import print_rows
+    print_rows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,117 @@
+"""Which inference thread count is fastest right now, decided by measuring each.
+
+XNNPACK (MediaPipe's CPU inference) splits every layer over its threads and waits for the
+slowest: two threads on two idle cores take the full model at 1280x720 from ~38 ms to ~22 ms,
+but when other processes hold the cores each layer waits for a time slice and a two-thread
+frame can take far longer than a one-thread one. Which count wins depends on what else the
+machine runs at the moment, so it is measured, never guessed from the load:
+
+- measure: each candidate count runs ``window`` frames, one thread first (the first
+  ``settle`` after a switch are left out: the switch restarts MediaPipe's tracking, and that
+  frame runs the person detector as well); the median frame time of each is compared and
+  the fastest is kept (another count only when it is faster by more than ``margin``);
+- steady: the kept count runs on; when the median of its latest ``window`` frames has
+  drifted from the median it was chosen with by more than ``drift`` (slower or faster: the
+  load came or went), or three frames in a row take over ``give_up`` times it, the others
+  are measured again. A steady machine is never probed, so the steady state pays nothing;
+- a probe of another count gives up at its first frame slower than ``give_up`` times the
+  best median so far, so a hopeless probe on busy cores costs one frame. A probe that gave
+  up is tried again later without a drift (one spike must not rule a count out for good);
+  checks that change nothing come ever more rarely (``recheck_s``: the first and the
+  longest gap).
+
+Nothing here times anything: the caller reports each frame's seconds (``observe``) and
+switches to ``current`` when it changes. Pure logic, tested with synthetic timings.
+"""
+import time
+from statistics import median
+
+
+class ThreadChooser:
+    def __init__(self, candidates=(1, 2), window=10, settle=2, drift=0.3, give_up=2.5,
+                 margin=0.03, recheck_s=(2.0, 60.0), clock=time.monotonic):
+        self.candidates = tuple(sorted({int(n) for n in candidates if int(n) >= 1}))
+        if not self.candidates:
+            raise ValueError("ThreadChooser needs at least one thread count >= 1")
+        self.window, self.settle = int(window), int(settle)
+        self.drift, self.give_up, self.margin = drift, give_up, margin
+        self._gap_min, self._gap_max = recheck_s
+        self._gap = self._gap_min
+        self._clock = clock
+        self._next_check = 0.0
+        self.measured = {}           # count -> median seconds in the latest measurement
+        self.baseline = None         # the kept count's median when it was chosen
+        self.kept = None             # the count chosen by the latest measurement
+        self.switches = 0
+        self.checks = 0              # measurements of the candidates, the first included
+        self._times = []
+        self._skip = self.settle
+        self._retry = False          # a probe gave up: try it again after the gap
+        # One thread first: its time is predictable on any load, so a probe of more threads
+        # has something to give up against.
+        self.current = self.candidates[0]
+        self._queue = list(reversed(self.candidates[1:]))   # counts still to measure
+        self.measuring = len(self.candidates) > 1
+        if self.measuring:
+            self.checks = 1
+
+    def observe(self, seconds):
+        """One frame's inference time at ``current`` threads -> the count for the next."""
+        if len(self.candidates) == 1:
+            return self.current
+        if self.measuring and self.measured and \
+                seconds > self.give_up * min(self.measured.values()):
+            return self._decide(lost=self.current)   # a hopeless probe: stop at once
+        if self._skip > 0:
+            self._skip -= 1
+            return self.current
+        self._times.append(seconds)
+        del self._times[:-self.window]
+        if self.measuring:
+            if len(self._times) < self.window:
+                return self.current
+            self.measured[self.current] = median(self._times)
+            return self._switch(self._queue.pop()) if self._queue else self._decide()
+        # Steady: three frames in a row far too slow need no full window to be believed.
+        if len(self._times) >= 3 and min(self._times[-3:]) > self.give_up * self.baseline:
+            return self._recheck(median(self._times[-3:]))
+        if len(self._times) < self.window:
+            return self.current
+        med = median(self._times)
+        drifted = med > (1 + self.drift) * self.baseline or med < self.baseline / (1 + self.drift)
+        if (drifted or self._retry) and self._clock() >= self._next_check:
+            return self._recheck(med)
+        return self.current
+
+    def _recheck(self, med):
+        self.checks += 1
+        self.measured = {self.current: med}
+        self._queue = [n for n in reversed(self.candidates) if n != self.current]
+        self.measuring = True
+        return self._switch(self._queue.pop())
+
+    def _decide(self, lost=None):
+        if lost is not None:
+            self.measured[lost] = float("inf")
+            self._queue = []
+        previous = self.kept
+        best = min(self.measured, key=self.measured.get)
+        if previous in self.measured and best != previous and \
+                self.measured[best] > (1 - self.margin) * self.measured[previous]:
+            best = previous   # not clearly faster: no switch for noise
+        self.measuring = False
+        self._retry = lost is not None
+        self.kept = best
+        self.baseline = self.measured[best]
+        # A check that kept the count it started from backs off; one that changed it (the
+        # load really changed) allows the next one soon.
+        self._gap = min(2 * self._gap, self._gap_max) if best == previous else self._gap_min
+        self._next_check = self._clock() + self._gap
+        return self.current if best == self.current else self._switch(best)
+
+    def _switch(self, threads):
+        self.current = threads
+        self.switches += 1
+        self._skip = self.settle
+        self._times = []
+        return threads

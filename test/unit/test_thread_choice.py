@@ -1,0 +1,110 @@
+"""core.thread_choice.ThreadChooser: the faster of 1 and 2 threads, by measurement."""
+import random
+
+import pytest
+
+from peppertrace.core.thread_choice import ThreadChooser
+
+IDLE = {1: 0.038, 2: 0.022}     # full model 1280x720 on two idle cores
+BUSY = {1: 0.060, 2: 0.800}     # another process holds a core: two threads wait at every layer
+
+
+class Clock:
+    def __init__(self):
+        self.t = 0.0
+
+    def __call__(self):
+        return self.t
+
+
+def feed(chooser, clock, seconds_for, frames, noise=0.0, rng=None):
+    """Frames whose time depends on the thread count in use; returns the counts used."""
+    used = []
+    for _ in range(frames):
+        used.append(chooser.current)
+        dt = seconds_for[chooser.current] if isinstance(seconds_for, dict) else \
+            seconds_for(chooser.current)
+        if noise:
+            dt *= 1 + rng.uniform(-noise, noise)
+        clock.t += dt
+        chooser.observe(dt)
+    return used
+
+
+def chooser(**kw):
+    clock = Clock()
+    return ThreadChooser((1, 2), window=10, settle=2, clock=clock, **kw), clock
+
+
+def test_idle_cores_measure_both_then_keep_two_threads_without_probing_again():
+    ch, clock = chooser()
+    used = feed(ch, clock, IDLE, 3000, noise=0.15, rng=random.Random(1))
+    assert used[:12] == [1] * 12 and used[12:24] == [2] * 12   # settle + window each
+    assert set(used[24:]) == {2}
+    assert ch.switches == 1 and ch.checks == 1
+    assert ch.measured[1] == pytest.approx(0.038, rel=0.1)
+    assert ch.measured[2] == pytest.approx(0.022, rel=0.1)
+
+
+def test_busy_cores_from_the_start_cost_one_slow_frame():
+    ch, clock = chooser()
+    used = feed(ch, clock, BUSY, 12 + 1)
+    assert used[-1] == 2 and ch.current == 1   # the first two-thread frame gave the probe up
+    used = feed(ch, clock, BUSY, 500)
+    assert used.count(2) <= 6, "retries of a lost probe back off"
+    assert ch.kept == 1
+
+
+def test_load_that_comes_moves_to_one_thread_within_a_few_frames():
+    ch, clock = chooser()
+    feed(ch, clock, IDLE, 200)
+    used = feed(ch, clock, BUSY, 30)
+    assert used[:3] == [2, 2, 2] and 2 not in used[3:]   # three slow frames are enough
+    assert ch.current == 1 and ch.kept == 1
+
+
+def test_load_that_goes_brings_two_threads_back():
+    ch, clock = chooser()
+    feed(ch, clock, IDLE, 200)
+    feed(ch, clock, BUSY, 400)
+    assert ch.current == 1
+    # One thread gets faster when the other process ends: that drift triggers a re-check.
+    used = feed(ch, clock, IDLE, 200)
+    assert used[-100:] == [2] * 100
+
+
+def test_a_slower_steady_machine_rechecks_and_keeps_the_winner():
+    """Both counts slower by the same factor (a warmer CPU, a bigger image): a re-check
+    finds two threads still faster and changes nothing."""
+    ch, clock = chooser()
+    feed(ch, clock, IDLE, 200)
+    checks = ch.checks
+    used = feed(ch, clock, {n: 1.6 * s for n, s in IDLE.items()}, 300)
+    assert ch.checks == checks + 1 and ch.current == 2 and used[-200:] == [2] * 200
+
+
+def test_a_count_not_clearly_faster_is_not_switched_to():
+    ch, clock = chooser(margin=0.05)
+    feed(ch, clock, IDLE, 100)
+    # Load makes two threads as slow as one: a re-check sees one thread at most 2% faster.
+    used = feed(ch, clock, {1: 0.0385, 2: 0.039}, 300)
+    assert ch.checks >= 2 and used[-100:] == [2] * 100
+
+
+def test_noise_alone_never_flaps():
+    ch, clock = chooser()
+    rng = random.Random(7)
+    feed(ch, clock, {1: 0.030, 2: 0.029}, 5000, noise=0.2, rng=rng)
+    assert ch.switches <= 3
+
+
+def test_one_candidate_never_switches():
+    clock = Clock()
+    ch = ThreadChooser((1,), clock=clock)
+    assert feed(ch, clock, lambda n: 0.5, 50) == [1] * 50 and ch.switches == 0
+    assert not ch.measuring
+
+
+def test_no_candidate_is_refused():
+    with pytest.raises(ValueError, match="at least one thread"):
+        ThreadChooser((0,))
