@@ -1,5 +1,6 @@
 """ros.image_receive.ReceivedImage: an Image deserialised without copying its pixels."""
 import io
+import time
 
 import genpy
 import numpy as np
@@ -40,3 +41,22 @@ def test_a_truncated_message_is_a_deserialisation_error():
         ReceivedImage().deserialize(raw[:-1])
     with pytest.raises(genpy.DeserializationError):
         ReceivedImage().deserialize(raw[:10])
+
+
+def test_receive_time_is_the_receiving_threads_cpu_since_its_previous_message():
+    import threading
+    raw = serialised(Image(height=2, width=2, encoding="mono8", step=2, data=bytes(4)))
+    got = []
+
+    def receiver():   # a fresh thread, as rospy has one per connection
+        ReceivedImage().deserialize(raw)
+        t = time.thread_time()
+        while time.thread_time() - t < 0.05:   # work between two messages (CPU, not sleep)
+            pass
+        time.sleep(0.1)                         # waiting for the socket costs nothing
+        got.append(ReceivedImage().deserialize(raw).receive_s)
+
+    th = threading.Thread(target=receiver)
+    th.start()
+    th.join()
+    assert 0.05 <= got[0] < 0.1

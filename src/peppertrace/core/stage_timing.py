@@ -2,8 +2,8 @@
 inference (the node's status and `make bench` report these).
 
 Stages, in seconds per frame (the node measures them, this only keeps and sums them):
-transport (camera stamp -> our callback: the same clock only), receive (deserialising the
-colour and depth messages), wait (callback -> worker: queueing, no work), decode (the
+transport (camera stamp -> our callback: the same clock only), receive (CPU of the threads
+receiving the colour and depth messages: socket, rospy's buffers, deserialising), wait (callback -> worker: queueing, no work), decode (the
 message's pixels as arrays: views), convert (colours for MediaPipe), inference (MediaPipe),
 lift (its landmarks to 3D points), arms (retargeting, filter, safety), rest (the pipeline's
 own bookkeeping), publish (events and commands), feed (drawing, encoding and publishing the

@@ -5,9 +5,15 @@ buff[start:end]``): 2.7 MB a 1280x720 colour frame and 1.8 MB its depth, 30 time
 on a machine whose cores the inference wants. ``ReceivedImage`` is the same message type
 (same md5, so publishers connect as to Image) whose ``data`` is a memoryview of that buffer:
 ros/images.image_view makes numpy views of it, so the pixels are not copied until MediaPipe
-takes them. ``receive_s`` is the time deserialising took (the node's "receive" stage).
+takes them.
+
+``receive_s`` (the node's "receive" stage) is the CPU time the receiving thread spent since
+its previous message: reading the socket into rospy's buffers (which copy each message
+twice more, in rospy itself), the synchroniser and callbacks of that message, and this
+deserialisation: all the work a frame costs before the worker sees it.
 """
 import struct
+import threading
 import time
 
 from sensor_msgs.msg import Image
@@ -17,11 +23,13 @@ _SIZE = struct.Struct("<2II")      # height, width, encoding length
 _TAIL = struct.Struct("<BII")      # is_bigendian, step, data length
 
 
+_thread = threading.local()   # one rospy receiving thread per connection
+
+
 class ReceivedImage(Image):
     __slots__ = ("receive_s",)
 
     def deserialize(self, buff):
-        t0 = time.perf_counter()
         try:
             view = memoryview(buff)
             h = self.header
@@ -41,5 +49,8 @@ class ReceivedImage(Image):
         except struct.error as exc:
             import genpy
             raise genpy.DeserializationError(exc) from exc
-        self.receive_s = time.perf_counter() - t0
+        now = time.thread_time()
+        last = getattr(_thread, "cpu_s", None)
+        _thread.cpu_s = now
+        self.receive_s = 0.0 if last is None else now - last
         return self
