@@ -108,3 +108,18 @@ def test_one_candidate_never_switches():
 def test_no_candidate_is_refused():
     with pytest.raises(ValueError, match="at least one thread"):
         ThreadChooser((0,))
+
+
+def test_lost_probes_on_busy_cores_take_at_most_their_budget_of_the_time():
+    ch, clock = chooser(probe_budget=0.02)
+    feed(ch, clock, IDLE, 200)
+    start = clock.t
+    lost = 0.0
+    for _ in range(20000):          # busy for a long while, one thread a little noisy
+        threads = ch.current
+        dt = BUSY[threads] * (1.0 if threads == 2 else 1 + 0.4 * (clock.t % 1.0 > 0.5))
+        clock.t += dt
+        lost += dt if threads == 2 else 0.0
+        ch.observe(dt)
+    assert ch.checks >= 3, "still re-checked now and then"
+    assert lost / (clock.t - start) <= 0.03

@@ -18,7 +18,8 @@ machine runs at the moment, so it is measured, never guessed from the load:
   best median so far, so a hopeless probe on busy cores costs one frame. A probe that gave
   up is tried again later without a drift (one spike must not rule a count out for good);
   checks that change nothing come ever more rarely (``recheck_s``: the first and the
-  longest gap).
+  longest gap), and never so often that lost probes take more than ``probe_budget`` of the
+  time (one hopeless two-thread frame on busy cores can take a second: 30 frames dropped).
 
 Nothing here times anything: the caller reports each frame's seconds (``observe``) and
 switches to ``current`` when it changes. Pure logic, tested with synthetic timings.
@@ -29,7 +30,7 @@ from statistics import median
 
 class ThreadChooser:
     def __init__(self, candidates=(1, 2), window=10, settle=2, drift=0.3, give_up=2.5,
-                 margin=0.03, recheck_s=(2.0, 60.0), clock=time.monotonic):
+                 margin=0.03, recheck_s=(2.0, 60.0), probe_budget=0.02, clock=time.monotonic):
         self.candidates = tuple(sorted({int(n) for n in candidates if int(n) >= 1}))
         if not self.candidates:
             raise ValueError("ThreadChooser needs at least one thread count >= 1")
@@ -37,6 +38,7 @@ class ThreadChooser:
         self.drift, self.give_up, self.margin = drift, give_up, margin
         self._gap_min, self._gap_max = recheck_s
         self._gap = self._gap_min
+        self.probe_budget = probe_budget
         self._clock = clock
         self._next_check = 0.0
         self.measured = {}           # count -> median seconds in the latest measurement
@@ -61,7 +63,7 @@ class ThreadChooser:
             return self.current
         if self.measuring and self.measured and \
                 seconds > self.give_up * min(self.measured.values()):
-            return self._decide(lost=self.current)   # a hopeless probe: stop at once
+            return self._decide(lost=self.current, cost=seconds)   # hopeless: stop at once
         if self._skip > 0:
             self._skip -= 1
             return self.current
@@ -90,7 +92,7 @@ class ThreadChooser:
         self.measuring = True
         return self._switch(self._queue.pop())
 
-    def _decide(self, lost=None):
+    def _decide(self, lost=None, cost=0.0):
         if lost is not None:
             self.measured[lost] = float("inf")
             self._queue = []
@@ -106,6 +108,7 @@ class ThreadChooser:
         # A check that kept the count it started from backs off; one that changed it (the
         # load really changed) allows the next one soon.
         self._gap = min(2 * self._gap, self._gap_max) if best == previous else self._gap_min
+        self._gap = max(self._gap, cost / self.probe_budget)
         self._next_check = self._clock() + self._gap
         return self.current if best == self.current else self._switch(best)
 
