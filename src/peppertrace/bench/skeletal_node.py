@@ -1,7 +1,9 @@
 """The real skeletal_model node against a real master, fed like a camera (issue 15).
 
-This process is the camera (colour, aligned depth and CameraInfo at 30 fps) and a viewer of
-the skeleton feed (as the GUI is, so the node draws it). Inference alone is measured first in
+This process is the camera (colour in rgb8 as a RealSense publishes it, aligned 16UC1 depth
+and CameraInfo at 30 fps; ``--bgr`` sends bgr8 as the video driver does, which costs the
+node one colour conversion) and a viewer of the skeleton feed (as the GUI is, so the node
+draws it). Inference alone is measured first in
 the same run, on the same frames, at one thread and at every core; the node is compared with
 the better one:
 
@@ -110,7 +112,7 @@ class Feeder:
             time.sleep(0.05)
         return dict(self.status)
 
-    def feed(self, imgs, size, fps, seconds):
+    def feed(self, imgs, size, fps, seconds, encoding="rgb8"):
         """Publish for ``seconds``; returns (frames sent, wall seconds, feeder CPU seconds)."""
         from ..core.depth import Intrinsics
         from ..ros.camera_publisher import camera_info_msg
@@ -119,8 +121,9 @@ class Feeder:
         w, h = size
         dmsg = Image(height=h, width=w, encoding="16UC1", is_bigendian=0, step=2 * w,
                      data=np.full((h, w), 2500, np.uint16).tobytes())
-        msgs = [Image(height=h, width=w, encoding="bgr8", is_bigendian=0, step=3 * w,
-                      data=f.tobytes()) for f in imgs]
+        msgs = [Image(height=h, width=w, encoding=encoding, is_bigendian=0, step=3 * w,
+                      data=(f if encoding == "bgr8" else f[..., ::-1]).tobytes())
+                for f in imgs]
         intr = Intrinsics(0.7 * w, 0.7 * w, w / 2, h / 2)
         cpu0, start = _self_cpu_s(), time.monotonic()
         n = 0
@@ -136,15 +139,15 @@ class Feeder:
         return n, time.monotonic() - start, _self_cpu_s() - cpu0
 
 
-def measure(feeder, node, imgs, size, fps, seconds, warmup_s=2.0):
+def measure(feeder, node, imgs, size, fps, seconds, enc, warmup_s=2.0):
     """Feed the running node for ``seconds`` (after ``warmup_s`` not counted): a dict."""
     if warmup_s:
-        feeder.feed(imgs, size, fps, warmup_s)
+        feeder.feed(imgs, size, fps, warmup_s, enc)
     before = feeder.fresh_status(time.monotonic())
     busy0, node0, feed0 = _machine_busy_s(), _proc_cpu_s(node.pid), feeder.feed_images
     t_start = feeder.rospy.get_time()
     feeder.arrivals.clear()
-    sent, wall, feeder_cpu = feeder.feed(imgs, size, fps, seconds)
+    sent, wall, feeder_cpu = feeder.feed(imgs, size, fps, seconds, enc)
     node_cpu = _proc_cpu_s(node.pid) - node0
     others = max(0.0, _machine_busy_s() - busy0 - node_cpu - feeder_cpu)
     after = feeder.fresh_status(time.monotonic() + 1.2)  # counts of the last frames too
@@ -224,7 +227,7 @@ def _burner():
     return subprocess.Popen([sys.executable, "-c", BURN], start_new_session=True)
 
 
-def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0):
+def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0, bgr=False):
     from peppertrace.io.pose import available_models, usable_cores
     from ._ros import private_master
     installed = available_models()
@@ -232,7 +235,9 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0
     cores = usable_cores()
     counts = sorted({1, cores})
     frames = {size: load_frames(int(fps * 2), size) for _, size, _ in runs}
-    rows = [("skeletal node bench: load average 1/5/15 min at start", _load(), "", None)]
+    enc = "bgr8" if bgr else "rgb8"
+    rows = [("skeletal node bench: load average 1/5/15 min at start", _load(), "", None),
+            ("skeletal node bench: colour encoding sent", enc, "", None)]
     alone = {}
     for model, size, _ in runs:
         timed = {n: inference_alone(model, frames[size][:30], n) for n in counts}
@@ -252,16 +257,16 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0
             node = Node(env, tmp, feeder, model, f"_model:={model}")
             try:
                 dur = long_seconds if long else seconds
-                m = measure(feeder, node, frames[size], size, fps, dur)
+                m = measure(feeder, node, frames[size], size, fps, dur, enc)
                 tag = f"skeletal node {model} {size[0]}x{size[1]} fed {fps:.0f} fps {dur:.0f} s"
                 rows += node_rows(tag, m, fps, alone[model, size], long)
                 if long and cores > 1:   # the chooser's own comparison runs, same node
                     chooser["idle"] = measure(feeder, node, frames[size], size, fps,
-                                              compare_seconds)
+                                              compare_seconds, enc)
                     burner = _burner()
                     try:
                         chooser["busy"] = measure(feeder, node, frames[size], size, fps,
-                                                  compare_seconds, warmup_s=4.0)
+                                                  compare_seconds, enc, warmup_s=4.0)
                     finally:
                         burner.kill()
                         burner.wait()
@@ -269,12 +274,12 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0
             finally:
                 node.close()
         if chooser:
-            rows += _compare_rows(env, tmp, feeder, chooser, cores, fps, compare_seconds)
+            rows += _compare_rows(env, tmp, feeder, chooser, cores, fps, compare_seconds, enc)
     rows.append(("skeletal node bench: load average 1/5/15 min at end", _load(), "", None))
     return rows
 
 
-def _compare_rows(env, tmp, feeder, chooser, cores, fps, seconds):
+def _compare_rows(env, tmp, feeder, chooser, cores, fps, seconds, enc):
     """Fixed thread counts on the same frames: 2 (all cores) as is, 1 with the burner."""
     size = chooser["size"]
     imgs = load_frames(int(fps * 2), size)
@@ -284,7 +289,7 @@ def _compare_rows(env, tmp, feeder, chooser, cores, fps, seconds):
                     f"_inference_threads:={threads}")
         burner = _burner() if cond == "busy" else None
         try:
-            fixed[cond] = measure(feeder, node, imgs, size, fps, seconds,
+            fixed[cond] = measure(feeder, node, imgs, size, fps, seconds, enc,
                                   warmup_s=4.0 if burner else 2.0)
         finally:
             if burner:
@@ -330,9 +335,11 @@ def main(argv=None):
     parser.add_argument("--seconds", type=float, default=8.0, help="the other runs' length")
     parser.add_argument("--compare-seconds", type=float, default=10.0,
                         help="each thread-chooser comparison run's length")
+    parser.add_argument("--bgr", action="store_true",
+                        help="send bgr8 colour (the video driver's) instead of rgb8")
     args = parser.parse_args(argv)
     os.environ.setdefault("GLOG_minloglevel", "2")
-    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds)
+    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds, bgr=args.bgr)
     from peppertrace.bench.__main__ import print_rows
     print_rows(rows)
     return 0
