@@ -34,8 +34,8 @@ class SkeletalPipeline:
         self.cfg = cfg
         # Told once per demonstration when the filter falls back (ArmPipeline.notice).
         self.warn = warn
-        # adaptive_threads (the live node): with inference_threads null, fall back to one
-        # thread while the cores are busy (pose.ThreadChooser).
+        # adaptive_threads (the live node): with inference_threads null, run one thread or
+        # every core, whichever is measured faster (core.thread_choice).
         self.estimator = estimator or PoseEstimator(
             cfg["model"], cfg["inference_threads"],
             min_detection_confidence=cfg["min_detection_confidence"],
