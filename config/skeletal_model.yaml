@@ -18,6 +18,10 @@ skeletal_model_feed_topic: /mediapipe/image_feed
 # --- this implementation
 camera_info_topic: /camera/color/camera_info
 joint_states_topic: /joint_states   # the robot's measured pose: demonstrations start from it
+head_command_topic: /pepper_dcm/Head_controller/command
+left_hand_command_topic: /pepper_dcm/LeftHand_controller/command
+right_hand_command_topic: /pepper_dcm/RightHand_controller/command
+imitate: {arms: true, head: true, hands: true}   # each part can be switched off
 joint_angles_topic: /peppertrace/joint_angles
 events_topic: /peppertrace/skeletal_model/events
 system_logs_topic: /gui/system_logs

@@ -3,16 +3,20 @@
 Runs the node's own pipeline (peppertrace.io.skeletal) over a RealSense recording, a video file
 or an image folder, frame by frame (none dropped), and writes into DIR:
 
-- angles.csv: ``t,tracked,`` then the ten joints (ARM_JOINTS order) per input frame; ``t`` in
-  seconds from the first frame; untracked frames hold the last tracked angles (empty before
-  the first one);
-- trajectory.bag: the two arm controller topics and the joint angles topic, one message each
-  per tracked frame, stamped at the frame's time (start of the run + t), for replay: the
+- angles.csv: ``t,tracked,left_tracked,right_tracked,`` then the imitated joints
+  (IMITATED_JOINTS: the ten arm joints, then HeadYaw, HeadPitch, LHand, RHand) per input
+  frame; ``t`` in seconds from the first frame; ``tracked`` is either arm; each arm is
+  tracked on its own, and a part not tracked holds its last command (the rest posture
+  before its first; the whole row is empty before any part is tracked);
+- trajectory.bag: per tracked part its controller topic (arms, head, hands) and the joint
+  angles topic, stamped at the frame's time (start of the run + t), for replay: the
   messages the node would send for these frames (ros/messages.py builds both, with the
   node's speed-aware time_from_start);
 - angles.png: the ten joints over time against Pepper's limits (shaded), untracked gaps
   left blank;
-- summary.json: frames, tracked_frames, fps (processing speed), mode (depth or world),
+- summary.json: frames, tracked_frames (either arm), per_arm (each arm's imitated share of
+  the frames against MediaPipe's own share of frames with that arm's shoulder, elbow and
+  wrist visible, and their ratio), tracked_frames_per_part, fps (processing speed), mode (depth or world),
   clamped, speed_limited and refused counts, what ran, and ``reader``: how the input was read
   (e.g. an old RealSense .bag "read by pyrealsense2" or "read with rosbag (why)").
 
@@ -33,7 +37,8 @@ import numpy as np
 from peppertrace.core import skeletal_config
 from peppertrace.core.camera_session import FrameStats, resolve_intrinsics
 from peppertrace.core.config import ConfigError, check_config
-from peppertrace.core.pepper import ARM_JOINTS
+from peppertrace.core.imitation import ARM_GROUPS, GROUP_NAMES
+from peppertrace.core.pepper import ARM_JOINTS, IMITATED_JOINTS
 from peppertrace.io.angle_plot import plot_joint_angles
 from peppertrace.paths import config_dir
 
@@ -83,9 +88,12 @@ def run(args):
               f"({summary['frames']} frames): the outputs hold no angles. Is a person's upper "
               f"body (shoulders, elbows, wrists, hips) in view?", file=sys.stderr)
     else:
+        arms = "; ".join(f"{arm.replace('_', ' ')} imitated {v['imitated_share']:.0%} of "
+                         f"the frames, MediaPipe saw it in {v['mediapipe_visible_share']:.0%}"
+                         for arm, v in summary["per_arm"].items())
         print(f"peppertrace offline: {summary['tracked_frames']}/{summary['frames']} frames "
-              f"tracked ({summary['mode']} mode, {summary['fps']:.1f} fps); wrote {args.out}",
-              file=sys.stderr)
+              f"tracked ({arms}; {summary['mode']} mode, {summary['fps']:.1f} fps); wrote "
+              f"{args.out}", file=sys.stderr)
     return 0
 
 
@@ -113,7 +121,7 @@ class _Progress:
 def process(input_path, out_dir, filter_name=None, model=None, config=None, max_frames=None,
             fps=None, progress=False, color_topic=None, depth_topic=None):
     """Run the pipeline over ``input_path`` and write the outputs; returns the summary."""
-    from peppertrace.io.skeletal import SkeletalPipeline
+    from peppertrace.io.skeletal import SkeletalPipeline, visible_arms
     from peppertrace.io.sources import SourceError
     from peppertrace.ros.realsense_bag import open_recording
 
@@ -155,8 +163,9 @@ def process(input_path, out_dir, filter_name=None, model=None, config=None, max_
                 res = pipeline.process(frame.bgr, frame.t, frame.depth, frame.depth_scale, intr)
                 if res.problem:
                     problems.add(res.problem)
-                rows.append((frame.t, res.command))
-                bag.frame(frame.t, res.command)
+                rows.append((frame.t, res.command, res.groups,
+                             visible_arms(res, cfg["min_visibility"])))
+                bag.frame(frame.t, res.command, res.groups)
                 bar.update(n)
         except SourceError as exc:
             raise OfflineError(str(exc)) from exc
@@ -173,7 +182,9 @@ def process(input_path, out_dir, filter_name=None, model=None, config=None, max_
     summary = {
         "input": str(input_path), "source": source.kind, "source_fps": source.fps,
         "reader": source.describe(),
-        "frames": len(rows), "tracked_frames": sum(c is not None for _, c in rows),
+        "frames": len(rows), "tracked_frames": sum(_either_arm(r[2]) for r in rows),
+        "per_arm": per_arm_shares(rows),
+        "tracked_frames_per_part": {g: sum(bool(r[2][g]) for r in rows) for g in GROUP_NAMES},
         "fps": len(rows) / elapsed if elapsed > 0 else None, "mode": mode,
         "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
         "refused": counts["refused"], "filter": pipeline.filter_name, "model": cfg["model"],
@@ -190,27 +201,52 @@ def frame_intrinsics(cfg, frame):
                               (cfg["image_width"], cfg["image_height"]), frame.intrinsics)[0]
 
 
+def _either_arm(groups):
+    return any(groups[g] for g in ARM_GROUPS)
+
+
+def per_arm_shares(rows):
+    """Per arm: the share of frames it was imitated in, MediaPipe's own share of frames with
+    its shoulder, elbow and wrist visible, and imitated / visible (None when never visible)."""
+    n = max(len(rows), 1)
+    out = {}
+    for arm in ARM_GROUPS:
+        imitated = sum(bool(r[2][arm]) for r in rows) / n
+        visible = sum(bool(r[3][arm]) for r in rows) / n
+        out[arm] = {"imitated_share": imitated, "mediapipe_visible_share": visible,
+                    "ratio": imitated / visible if visible else None}
+    return out
+
+
 def _write_csv(path, rows):
     held = None
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["t", "tracked", *ARM_JOINTS])
-        for t, command in rows:
+        w.writerow(["t", "tracked", "left_tracked", "right_tracked", *IMITATED_JOINTS])
+        for t, command, groups, _ in rows:
             if command is not None:
                 held = command
-            values = [""] * len(ARM_JOINTS) if held is None else [f"{v:.6f}" for v in held]
-            w.writerow([f"{t:.6f}", int(command is not None), *values])
+            values = [""] * len(IMITATED_JOINTS) if held is None else [f"{v:.6f}" for v in held]
+            w.writerow([f"{t:.6f}", int(_either_arm(groups)), int(groups["left_arm"]),
+                        int(groups["right_arm"]), *values])
 
 
 def _write_plot(path, rows, title):
     t = np.array([r[0] for r in rows])
-    q = np.array([r[1] if r[1] is not None else [np.nan] * 10 for r in rows], dtype=float)
+    # The arms (the figure's ten panels); an arm's gaps are the frames it was not tracked in.
+    q = np.full((len(rows), len(ARM_JOINTS)), np.nan)
+    for i, (_, command, groups, _) in enumerate(rows):
+        if command is not None:
+            for k, arm in enumerate(ARM_GROUPS):
+                if groups[arm]:
+                    q[i, 5 * k:5 * k + 5] = command[5 * k:5 * k + 5]
     plot_joint_angles(path, t, q, f"Pepper arm commands from {Path(title).name} (green: joint "
                                   f"limits, gaps: no person tracked)")
 
 
 class BagWriter:
-    """The node's three output topics into a rosbag, one message each per tracked frame.
+    """The node's output topics into a rosbag: per tracked frame its tracked parts' commands
+    and the joint angles.
 
     Every frame's time goes into the frame rate, as the camera's stamps do in the node, and
     the messages are the node's own (ros/messages.py): the same time_from_start rule.
@@ -227,13 +263,15 @@ class BagWriter:
         self.output = ArmCommandMessages(cfg)
         self.bag = rosbag.Bag(str(path), "w")
 
-    def frame(self, t, command):
-        """One frame at `t` s from the start; `command` None when untracked."""
+    def frame(self, t, command, groups=None):
+        """One frame at `t` s from the start; `command` None when untracked; `groups` the
+        tracked parts ({group: bool}; None: a ten-angle command for both arms)."""
         stamp = self.rospy.Time.from_sec(self.base + t)
         self.rate.stamp(stamp.to_sec())
         if command is None:
             return
-        for topic, msg in self.output.messages(command, stamp, self.rate.frame_rate()):
+        sent = None if groups is None else [g for g, on in groups.items() if on]
+        for topic, msg in self.output.messages(command, stamp, self.rate.frame_rate(), sent):
             self.bag.write(topic, msg, stamp)
 
     def close(self):

@@ -75,8 +75,13 @@ class DepthModeChooser:
         return changed
 
 
+ARM_WORDS = {"left_arm": "left arm", "right_arm": "right arm"}
+
+
 class CameraWatch:
-    """camera_lost / camera_ok once per change, stale frames, person_found / person_lost.
+    """camera_lost / camera_ok once per change, stale frames, person_found / person_lost
+    (any arm imitated / none), and per arm left_arm_found / left_arm_lost, right_arm_found /
+    right_arm_lost.
 
     Events are (name, text, level) for the node to publish; None when nothing changed.
     """
@@ -86,6 +91,12 @@ class CameraWatch:
         self.color_topic = color_topic
         self.camera_ok = None
         self.person = None
+        self.arms = {g: None for g in ARM_WORDS}
+
+    def forget_person(self):
+        """Whoever is in view next is news (a new demonstration, the camera back)."""
+        self.person = None
+        self.arms = {g: None for g in ARM_WORDS}
 
     def camera(self, ok):
         was = self.camera_ok
@@ -94,7 +105,7 @@ class CameraWatch:
         self.camera_ok = ok
         if not ok:
             # Whoever is in view when the frames return is news for the statechart.
-            self.person = None
+            self.forget_person()
             return ("camera_lost", f"camera lost: no images on {self.color_topic} for "
                                    f"{self.timeout_s} s", "WARN")
         if was is False:
@@ -118,11 +129,37 @@ class CameraWatch:
         why = "an arm or hip landmark is missing" if pose_seen else "nobody in view"
         return ("person_lost", f"person lost ({why}): holding the last command", "INFO")
 
-    def person_found(self):
+    def person_found(self, arms=None):
         if self.person is True:
             return None
         self.person = True
-        return ("person_found", "person found: imitating", "INFO")
+        which = [ARM_WORDS[g] for g in ARM_WORDS if arms and arms.get(g)]
+        return ("person_found", "person found: imitating" +
+                (f" the {' and the '.join(which)}" if which else ""), "INFO")
+
+    def arm_events(self, tracked, pose_seen):
+        """Events for this frame's per-arm `tracked` flags ({"left_arm": bool, ...}): each
+        arm's found/lost on a change, then person_found (the first arm) or person_lost (the
+        last one gone), person_found before the arms' events and person_lost after them.
+        `pose_seen`: MediaPipe found someone at all."""
+        out = []
+        for g, word in ARM_WORDS.items():
+            now = bool(tracked.get(g))
+            if self.arms[g] is now:
+                continue
+            first = self.arms[g] is None
+            self.arms[g] = now
+            if now:
+                out.append((f"{g}_found", f"{word} found: imitating it", "INFO"))
+            elif not first:
+                out.append((f"{g}_lost", f"{word} lost (its shoulder, elbow or wrist is out "
+                                         "of view): holding its last command", "INFO"))
+        # The statechart's person_found comes first, its person_lost last.
+        if any(tracked.get(g) for g in ARM_WORDS):
+            event = self.person_found(tracked)
+            return ([event] if event else []) + out
+        event = self.person_lost(pose_seen)
+        return out + ([event] if event else [])
 
 
 class FrameStats:

@@ -1,4 +1,5 @@
-"""Filters on the 10-joint vector, chosen by name at run time.
+"""Filters on joint vectors (the ten arm joints; head and hands in a second instance), chosen by
+name at run time.
 
 Every filter is called as ``f(vector10, t) -> vector10`` (t in seconds) and has
 ``reset(start_vector)`` and ``ready`` (False while it is still filling its window; it then
@@ -27,7 +28,7 @@ class Filter:
     name = "base"
     DEFAULTS = {}
 
-    def __init__(self, rate_hz=30.0, **params):
+    def __init__(self, rate_hz=30.0, size=N_JOINTS, **params):
         unknown = set(params) - set(self.DEFAULTS)
         if unknown:
             raise ValueError(f"filter '{self.name}' has no parameter(s) {sorted(unknown)}: "
@@ -41,6 +42,9 @@ class Filter:
         if not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz) and rate_hz > 0):
             raise ValueError(f"frame rate {rate_hz!r} Hz: expected a positive number")
         self.rate_hz = float(rate_hz)
+        if not (isinstance(size, int) and size > 0):
+            raise ValueError(f"filter vector size {size!r}: expected a positive integer")
+        self.size = size
         self.notice = None
         self._noticed = False
         self.last = None
@@ -63,8 +67,8 @@ class Filter:
 
     def __call__(self, vector, t):
         x = np.array(vector, dtype=float)
-        if x.shape != (N_JOINTS,):
-            raise ValueError(f"filter input has shape {x.shape}: expected ({N_JOINTS},)")
+        if x.shape != (self.size,):
+            raise ValueError(f"filter input has shape {x.shape}: expected ({self.size},)")
         bad = ~np.isfinite(x)
         if bad.any():
             # Never into the state. Joints with an output so far hold it; without one the
@@ -110,11 +114,11 @@ class MeanFilter(Filter):
     name = "mean"
     DEFAULTS = {"window": 5}
 
-    def __init__(self, rate_hz=30.0, **params):
-        super().__init__(rate_hz, **params)
+    def __init__(self, rate_hz=30.0, size=N_JOINTS, **params):
+        super().__init__(rate_hz, size, **params)
         self.window = max(1, int(self.params["window"]))
         self._buf = deque(maxlen=self.window)
-        self._sum = np.zeros(N_JOINTS)
+        self._sum = np.zeros(self.size)
 
     @property
     def ready(self):
@@ -122,7 +126,7 @@ class MeanFilter(Filter):
 
     def _reset(self, x):
         self._buf.clear()
-        self._sum = np.zeros(N_JOINTS)
+        self._sum = np.zeros(self.size)
         if x is not None:
             # Continuing from an output: a full window of it, so the mean starts there.
             for _ in range(self.window):
@@ -155,8 +159,8 @@ class ButterworthFilter(Filter):
     name = "butterworth"
     DEFAULTS = {"cutoff_hz": 2.0, "order": 2}
 
-    def __init__(self, rate_hz=30.0, **params):
-        super().__init__(rate_hz, **params)
+    def __init__(self, rate_hz=30.0, size=N_JOINTS, **params):
+        super().__init__(rate_hz, size, **params)
         cutoff = float(self.params["cutoff_hz"])
         order = int(self.params["order"])
         nyquist = self.rate_hz / 2.0
@@ -199,8 +203,8 @@ class BiologicalFilter(Filter):
     name = "biological"
     DEFAULTS = {"duration_s": 0.3}
 
-    def __init__(self, rate_hz=30.0, **params):
-        super().__init__(rate_hz, **params)
+    def __init__(self, rate_hz=30.0, size=N_JOINTS, **params):
+        super().__init__(rate_hz, size, **params)
         self.duration = float(self.params["duration_s"])
         if self.duration <= 0:
             raise ValueError("filter.biological.duration_s must be > 0 (seconds)")
@@ -213,11 +217,11 @@ class BiologicalFilter(Filter):
         """Position, velocity, acceleration of the current segment at time t."""
         t0, p1, coef = self._seg
         if t0 is None:
-            z = np.zeros(N_JOINTS)
+            z = np.zeros(self.size)
             return p1, z, z
         tau = t - t0
         if tau >= self.duration:
-            z = np.zeros(N_JOINTS)
+            z = np.zeros(self.size)
             return p1, z, z
         tau = max(tau, 0.0)
         c0, c1, c2, c3, c4, c5 = coef
@@ -251,8 +255,8 @@ class OneEuroFilter(Filter):
     name = "one_euro"
     DEFAULTS = {"min_cutoff_hz": 1.0, "beta": 0.5, "d_cutoff_hz": 1.0}
 
-    def __init__(self, rate_hz=30.0, **params):
-        super().__init__(rate_hz, **params)
+    def __init__(self, rate_hz=30.0, size=N_JOINTS, **params):
+        super().__init__(rate_hz, size, **params)
         self.min_cutoff = float(self.params["min_cutoff_hz"])
         self.beta = float(self.params["beta"])
         self.d_cutoff = float(self.params["d_cutoff_hz"])
@@ -264,7 +268,7 @@ class OneEuroFilter(Filter):
 
     def _reset(self, x):
         self._x = x
-        self._dx = np.zeros(N_JOINTS)
+        self._dx = np.zeros(self.size)
         self._t = None
 
     def _step(self, x, t):
@@ -299,10 +303,11 @@ def _check_name(name):
         raise ValueError(f"unknown filter {name!r}: choose one of {', '.join(FILTERS)}")
 
 
-def make_filter(name, rate_hz=30.0, **params):
-    """A new filter by registry name, with parameters over its DEFAULTS."""
+def make_filter(name, rate_hz=30.0, size=N_JOINTS, **params):
+    """A new filter by registry name for vectors of `size` joints, with parameters over its
+    DEFAULTS."""
     _check_name(name)
-    return FILTERS[name](rate_hz, **params)
+    return FILTERS[name](rate_hz, size, **params)
 
 
 def defaults():
@@ -316,8 +321,9 @@ class SwitchableFilter:
     `params` maps filter names to their parameter dicts (missing ones use DEFAULTS).
     """
 
-    def __init__(self, name="mean", rate_hz=30.0, params=None):
+    def __init__(self, name="mean", rate_hz=30.0, params=None, size=N_JOINTS):
         self.rate_hz = rate_hz
+        self.size = size
         self.params = dict(params or {})
         self.last = None
         self.filter = None
@@ -339,7 +345,7 @@ class SwitchableFilter:
         """Switch to filter `name`; it starts from the last output, so nothing jumps."""
         _check_name(name)
         merged = {**self.params.get(name, {}), **params}
-        new = make_filter(name, self.rate_hz, **merged)
+        new = make_filter(name, self.rate_hz, self.size, **merged)
         new.reset(self.last)
         self.filter = new
         return new

@@ -10,6 +10,7 @@ import os
 from .config import (REQUIRED, ConfigError, check_config, fraction, load_config, non_negative,
                      one_of, positive, ros_name)
 from .depth import intrinsics_from_matrix
+from .imitation import check_imitate
 from . import topics
 
 MODELS = ("lite", "full", "heavy")
@@ -59,10 +60,23 @@ SCHEMA = {
                           "colour CameraInfo; its K wins over camera_intrinsics", ros_name),
     "joint_states_topic": (str, topics.JOINT_STATES, "the robot's measured joints: the safety "
                            "stage starts from them when demonstrating starts", ros_name),
+    "head_command_topic": (str, topics.HEAD_COMMAND,
+                           "head (HeadYaw, HeadPitch) trajectory_msgs/JointTrajectory", ros_name),
+    "left_hand_command_topic": (str, topics.LEFT_HAND_COMMAND,
+                                "left hand (LHand, 0 closed .. 1 open) JointTrajectory", ros_name),
+    "right_hand_command_topic": (str, topics.RIGHT_HAND_COMMAND,
+                                 "right hand (RHand, 0 closed .. 1 open) JointTrajectory",
+                                 ros_name),
+    "imitate": (dict, {"arms": True, "head": True, "hands": True},
+                "which parts are imitated (arms, head, hands: true/false); a part switched off "
+                "is never commanded", check_imitate),
     "joint_angles_topic": (str, topics.JOINT_ANGLES,
-                           "the ten commanded angles as sensor_msgs/JointState", ros_name),
+                           "the imitated angles (arms, head, hands) as sensor_msgs/JointState",
+                           ros_name),
     "events_topic": (str, topics.SKELETAL_EVENTS,
-                     "person_found/person_lost/camera_lost/camera_ok (std_msgs/String)", ros_name),
+                     "person_found/person_lost (any arm / none), left_arm_found/left_arm_lost, "
+                     "right_arm_found/right_arm_lost, camera_lost/camera_ok (std_msgs/String)",
+                     ros_name),
     "system_logs_topic": (str, topics.SYSTEM_LOGS, "'[LEVEL] [Skeletal Model] text' for the GUI",
                           ros_name),
     "enable_service": (str, topics.SKELETAL_ENABLE, "std_srvs/SetBool that turns inference on/off",

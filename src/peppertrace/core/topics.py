@@ -47,7 +47,8 @@ CONTRACT = (
      "skeletal_model, replay"),
     (RIGHT_HAND_COMMAND, "trajectory_msgs/JointTrajectory (RHand, 0 closed .. 1 open)",
      "skeletal_model, replay"),
-    (JOINT_ANGLES, "sensor_msgs/JointState (the ten commanded angles)", "skeletal_model"),
+    (JOINT_ANGLES, "sensor_msgs/JointState (the imitated angles: arms, head, hands; parts not "
+                   "tracked at their held angles)", "skeletal_model"),
     (JOINT_STATES, "sensor_msgs/JointState",
      "robot (pepper_sim, or the naoqi handler from ALMotion.getAngles)"),
     (SKELETON_FEED, "sensor_msgs/Image (bgr8, skeleton drawn; header = the camera image's, as "
@@ -62,9 +63,12 @@ CONTRACT = (
             '"why not"}}`', "demonstration_recorder"),
     (RECORDINGS, "std_msgs/String, latched, JSON list of the recorded demos and their "
                  "recordings", "demonstration_recorder"),
-    (SKELETAL_EVENTS, "std_msgs/String `person_found` / `person_lost` / `camera_lost` / "
-                      "`camera_ok`", "skeletal_model"),
-    (SKELETAL_STATUS, "std_msgs/String, latched JSON: counts, rates, timings", "skeletal_model"),
+    (SKELETAL_EVENTS, "std_msgs/String `person_found` / `person_lost` (any arm / none), "
+                      "`left_arm_found` / `left_arm_lost`, `right_arm_found` / "
+                      "`right_arm_lost`, `camera_lost` / `camera_ok`", "skeletal_model"),
+    (SKELETAL_STATUS, 'std_msgs/String, latched JSON: counts, rates, timings, `"tracked": '
+                      '{"left_arm", "right_arm", "head", "left_hand", "right_hand": bool}`',
+     "skeletal_model"),
     (SKELETAL_ENABLE, "std_srvs/SetBool service", "skeletal_model"),
     (SIM_REPORT, 'std_msgs/String, latched JSON {"refused": n, "clamped": n, '
                  '"speed_limited": n, ...}', "pepper_sim"),

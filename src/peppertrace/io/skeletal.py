@@ -1,7 +1,8 @@
-"""One frame in, one arm command out: the skeletal model's pipeline without ROS.
+"""One frame in, one command per tracked part out: the skeletal model's pipeline without ROS.
 
 MediaPipe -> 3D landmarks (aligned depth and intrinsics: "depth" mode; MediaPipe's own
-world landmarks when there is no depth: "world" mode) -> retargeting -> filter -> safety.
+world landmarks when there is no depth: "world" mode) -> per part (core.imitation: each arm
+on its own, the head, the hands) retargeting -> filter -> safety.
 The ROS node, the offline command and the benchmark all run this same function, so what the
 benchmark times and what the offline command writes is what the robot gets.
 """
@@ -9,25 +10,35 @@ from collections import namedtuple
 
 import numpy as np
 
-from peppertrace.core.arm_pipeline import ArmPipeline
 from peppertrace.core.depth import depth_problem, lift_landmarks
+from peppertrace.core.imitation import ImitationPipeline, mediapipe_arms_visible
 from peppertrace.core.landmarks import REQUIRED_LANDMARKS
 from peppertrace.io.pose import PoseEstimator
 
 FrameResult = namedtuple("FrameResult", "pose points mode step problem")
 FrameResult.__doc__ = """pose: PoseResult or None (nobody); points: (33, 3) or None; mode:
-'depth' or 'world'; step: core.arm_pipeline.StepResult; problem: why this frame's depth was
-unusable (text, or None). ``FrameResult.command`` is the vector to publish or None."""
+'depth' or 'world'; step: core.imitation.ImitationStep; problem: why this frame's depth was
+unusable (text, or None). ``FrameResult.command`` is the 14-vector (IMITATED_JOINTS) to
+publish or None, ``groups`` the tracked flag of each JOINT_GROUPS part, ``tracked`` True
+when any part is."""
 FrameResult.command = property(lambda self: self.step.command)
+FrameResult.groups = property(lambda self: self.step.tracked)
 FrameResult.tracked = property(lambda self: self.step.command is not None)
 
 
+def visible_arms(result, min_visibility):
+    """MediaPipe's own per-arm visibility in a FrameResult (what imitation is measured
+    against): {"left_arm": bool, "right_arm": bool}."""
+    pose = result.pose
+    return mediapipe_arms_visible(None if pose is None else pose.visibility, min_visibility)
+
+
 class SkeletalPipeline:
-    """MediaPipe + lifting + ArmPipeline, configured by a checked skeletal config dict."""
+    """MediaPipe + lifting + ImitationPipeline, configured by a checked skeletal config dict."""
 
     def __init__(self, cfg, estimator=None, adaptive_threads=False, warn=None):
         self.cfg = cfg
-        # Told once per demonstration when the filter falls back (ArmPipeline.notice).
+        # Told once per demonstration when the filter falls back (ImitationPipeline.notice).
         self.warn = warn
         # adaptive_threads (the live node): with inference_threads null, fall back to one
         # thread while the cores are busy (pose.ThreadChooser).
@@ -46,8 +57,7 @@ class SkeletalPipeline:
         self._probe()
 
     def _new_arms(self, rate_hz):
-        self.arms = ArmPipeline(self.filter_name, rate_hz, self.cfg["filter_params"],
-                                self.cfg["speed_fraction"])
+        self.arms = self._make(rate_hz)
         self.arms.seed(self.pose)
         if self.arms.notice and self.warn is not None:
             self.warn(self.arms.notice)
@@ -64,8 +74,11 @@ class SkeletalPipeline:
         return (self.arms or self._probe()).filter_names()
 
     def _probe(self):
-        return ArmPipeline(self.filter_name, 15.0, self.cfg["filter_params"],
-                           self.cfg["speed_fraction"])
+        return self._make(15.0)
+
+    def _make(self, rate_hz):
+        return ImitationPipeline(self.filter_name, rate_hz, self.cfg["filter_params"],
+                                 self.cfg["speed_fraction"], self.cfg["imitate"])
 
     def set_filter(self, name):
         """Switch the filter at run time; ValueError naming the valid ones."""

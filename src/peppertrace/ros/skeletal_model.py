@@ -76,13 +76,12 @@ class SkeletalModelNode:
         self._started = time.monotonic()
 
         c = cfg
-        self.publishers = {
-            c["left_arm_command_topic"]: rospy.Publisher(c["left_arm_command_topic"],
-                                                         JointTrajectory, queue_size=1),
-            c["right_arm_command_topic"]: rospy.Publisher(c["right_arm_command_topic"],
-                                                          JointTrajectory, queue_size=1),
-            c["joint_angles_topic"]: rospy.Publisher(c["joint_angles_topic"], JointState,
-                                                     queue_size=10)}
+        # One controller topic per part (arms, head, hands: ros/messages.py) and the angles.
+        self.publishers = {t: rospy.Publisher(t, JointTrajectory, queue_size=1)
+                           for t in self.output.group_topics.values()}
+        self.publishers[c["joint_angles_topic"]] = rospy.Publisher(
+            c["joint_angles_topic"], JointState, queue_size=10)
+        self.tracked = {g: False for g in self.output.group_topics}
         self.pub_feed = rospy.Publisher(c["skeletal_model_feed_topic"], Image, queue_size=1)
         self.pub_events = rospy.Publisher(c["events_topic"], String, queue_size=10)
         self.pub_logs = rospy.Publisher(c["system_logs_topic"], String, queue_size=20)
@@ -205,7 +204,7 @@ class SkeletalModelNode:
             try:   # nothing here may stop the worker: a reset or a frame that fails is told
                 if reset:   # a new demonstration starts from where the arms are
                     self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
-                    self.watch.person = None
+                    self.watch.forget_person()
                 if new_filter:
                     try:
                         self.pipeline.set_filter(new_filter)
@@ -285,24 +284,21 @@ class SkeletalModelNode:
     def _handle_result(self, res, stamp, received):
         if res.problem:
             self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
+        self.tracked = dict(res.groups)
         if res.command is None:
             self.stats["untracked"] += 1
-            lost = self.watch.person_lost(res.pose is not None)
-            if lost:
-                self.event(*lost)
-            return
-        with self._camera_lock:   # atomic with camera_lost: no command after it
-            if self._stale(received):
-                return
-            self.publish_command(res.command, stamp)
-        found = self.watch.person_found()
-        if found:
-            self.event(*found)
+        else:
+            with self._camera_lock:   # atomic with camera_lost: no command after it
+                if self._stale(received):
+                    return
+                self.publish_command(res.command, stamp, [g for g, on in res.groups.items() if on])
+        for event in self.watch.arm_events(res.groups, res.pose is not None):
+            self.event(*event)
 
-    def publish_command(self, command, stamp):
-        """The arm commands and joint angles (ros/messages.py, as `peppertrace offline` writes
-        them); nothing for a command with a non-finite value."""
-        messages = self.output.messages(command, stamp, self.frame_rate())
+    def publish_command(self, command, stamp, groups=None):
+        """The tracked parts' commands and the joint angles (ros/messages.py, as `peppertrace
+        offline` writes them); nothing for a command with a non-finite value."""
+        messages = self.output.messages(command, stamp, self.frame_rate(), groups)
         for topic, msg in messages:
             self.publishers[topic].publish(msg)
         if messages:
@@ -318,6 +314,7 @@ class SkeletalModelNode:
                 "filter": self.pipeline.filter_name, "filtered_frames": counts["tracked"],
                 "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
                 "refused": counts["refused"], "person": self.watch.person,
+                "tracked": dict(self.tracked),
                 "camera_ok": self.watch.camera_ok, "frame_rate": self.frame_rate(),
                 "processing_fps": self.processing_rate(),
                 "latency_p50_s": p50, "latency_p95_s": p95,
