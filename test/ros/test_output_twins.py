@@ -4,9 +4,9 @@ The node is its real class (SkeletalModelNode) on a real master, fed real Image 
 its camera topics; `peppertrace offline`'s side is its real BagWriter, read back with rosbag.
 Both get the same frames: real MediaPipe landmarks of a moving person (test/data, 60 fps)
 through the real arm pipeline, handed out by a pipeline stand-in that returns each frame's
-result by its stamp (MediaPipe itself is not what is compared here). Every arm command and
-joint-angle message must agree: joint names, positions, time_from_start (the speed-aware
-step duration), stamps.
+result by its stamp (MediaPipe itself is not what is compared here). Every command (arms,
+head, hands: each tracked part on its topic) and joint-angle message must agree: joint
+names, positions, time_from_start (the speed-aware step duration), stamps.
 """
 import time
 from pathlib import Path
@@ -14,6 +14,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+
+from peppertrace.core.imitation import GROUP_NAMES as GROUPS
 
 pytestmark = pytest.mark.ros
 
@@ -23,15 +25,20 @@ BASE = 1000.0   # seconds: a small epoch keeps the stamps' float gaps exact
 
 
 def frames():
-    """(t, StepResult) per frame of the moving clip, through the real arm pipeline."""
-    from peppertrace.core.arm_pipeline import ArmPipeline
+    """(t, ImitationStep) per frame of the moving clip, through the real pipeline of every
+    part; from frame 60 on the right arm's elbow and wrist are missing (that arm held)."""
+    from peppertrace.core.imitation import ImitationPipeline
 
     world = np.load(DATA / "pose2sim_cam01_moving_world.npy").astype(float)
-    arms = ArmPipeline("mean", FPS, speed_fraction=0.5)
+    vis = np.load(DATA / "pose2sim_cam01_moving_visibility.npy").astype(float)
+    parts = ImitationPipeline("mean", FPS, speed_fraction=0.5)
     out = []
     for i, points in enumerate(world):
         t = i / FPS
-        out.append((t, arms.step(None if np.isnan(points).all() else points, t)))
+        points = points.copy()
+        if i >= 60:
+            points[[14, 16]] = np.nan
+        out.append((t, parts.step(None if np.isnan(points).all() else points, t, vis[i])))
     return out
 
 
@@ -90,9 +97,8 @@ def _node_messages(rospy, cfg, results):
     got = []
     subs = [rospy.Subscriber(topic, kind, lambda m, topic=topic: got.append((topic, m)),
                              queue_size=1000)
-            for topic, kind in ((cfg["left_arm_command_topic"], JointTrajectory),
-                                (cfg["right_arm_command_topic"], JointTrajectory),
-                                (cfg["joint_angles_topic"], JointState))]
+            for topic, kind in [(cfg[f"{g}_command_topic"], JointTrajectory) for g in GROUPS]
+            + [(cfg["joint_angles_topic"], JointState)]]
     node = SkeletalModelNode(cfg, pipeline=Recorded(results))
     color = rospy.Publisher(cfg["color_image_topic"], Image, queue_size=10)
     depth = rospy.Publisher(cfg["depth_image_topic"], Image, queue_size=10)
@@ -110,7 +116,7 @@ def _node_messages(rospy, cfg, results):
             # One frame at a time, and its messages received before the next: the node may
             # drop frames it has no time for, and its arm publishers keep one message only.
             _wait(lambda: node.stats["processed"] == i + 1, f"frame {i} processed")
-            sent += 3 if step.command is not None else 0
+            sent += (sum(step.tracked.values()) + 1) if step.command is not None else 0
             _wait(lambda: len(got) >= sent, f"the messages of frame {i}")
     finally:
         node.shutdown()
@@ -128,7 +134,7 @@ def _offline_messages(tmp_path, cfg, results):
 
     writer = BagWriter(tmp_path / "trajectory.bag", cfg, BASE)
     for t, step in results:
-        writer.frame(t, step.command)
+        writer.frame(t, step.command, step.tracked)
     writer.close()
     with rosbag.Bag(str(tmp_path / "trajectory.bag")) as bag:
         return [(topic, msg) for topic, msg, _ in bag.read_messages()]
@@ -145,13 +151,16 @@ def test_node_and_offline_send_the_same_messages_for_the_same_frames(rospy_node,
     results = frames()
     tracked = sum(step.command is not None for _, step in results)
     assert tracked > 50   # a real moving person, mostly tracked
+    per_part = {g: sum(step.tracked[g] for _, step in results) for g in GROUPS}
+    assert per_part["right_arm"] < per_part["left_arm"]   # the right arm hidden from frame 60
     cfg = _config()
     node = _by_topic(_node_messages(rospy_node, cfg, results))
     offline = _by_topic(_offline_messages(tmp_path, cfg, results))
-    assert sorted(node) == sorted(offline) == sorted(
-        [cfg["left_arm_command_topic"], cfg["right_arm_command_topic"], cfg["joint_angles_topic"]])
+    expected = {cfg["joint_angles_topic"]: tracked}
+    expected.update({cfg[f"{g}_command_topic"]: n for g, n in per_part.items() if n})
+    assert sorted(node) == sorted(offline) == sorted(expected)
     for topic in node:
-        assert len(node[topic]) == len(offline[topic]) == tracked, topic
+        assert len(node[topic]) == len(offline[topic]) == expected[topic], topic
         for a, b in zip(node[topic], offline[topic]):
             if hasattr(a, "points"):
                 assert a.joint_names == b.joint_names

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from peppertrace.apps import offline
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
+from peppertrace.core.pepper import IMITATED_JOINTS, joint_limits
 
 REPO = Path(__file__).resolve().parents[2]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
@@ -37,8 +37,13 @@ def test_real_video_outputs_exist_and_agree(tmp_path, capsys):
     for key in ("fps", "clamped", "speed_limited", "refused"):
         assert key in summary
     rows = read_csv(out / "angles.csv")
-    assert rows[0] == ["t", "tracked", *ARM_JOINTS]
+    assert rows[0] == ["t", "tracked", "left_tracked", "right_tracked", *IMITATED_JOINTS]
     body = rows[1:]
+    # cam01 faces the camera: both arms in view, so tracked is both arms' flags.
+    assert all(r[1] == r[2] == r[3] for r in body)
+    for arm, v in summary["per_arm"].items():
+        assert 0 < v["imitated_share"] <= v["mediapipe_visible_share"] <= 1, arm
+        assert v["ratio"] == pytest.approx(v["imitated_share"] / v["mediapipe_visible_share"])
     assert len(body) == 30
     assert sum(int(r[1]) for r in body) == summary["tracked_frames"]
     assert float(body[1][0]) == pytest.approx(1 / 60, abs=1e-4)
@@ -46,10 +51,10 @@ def test_real_video_outputs_exist_and_agree(tmp_path, capsys):
     for r in body:
         seen = seen or r[1] == "1"
         if not seen:
-            assert r[2:] == [""] * 10  # empty before the first tracked frame
+            assert r[4:] == [""] * 14  # empty before the first tracked frame
             continue
-        for name, v in zip(ARM_JOINTS, map(float, r[2:])):
-            lo, hi = JOINT_LIMITS[name]
+        for name, v in zip(IMITATED_JOINTS, map(float, r[4:])):
+            lo, hi = joint_limits(name)
             assert lo <= v <= hi
     import rosbag
     with rosbag.Bag(str(out / "trajectory.bag")) as bag:
@@ -59,7 +64,8 @@ def test_real_video_outputs_exist_and_agree(tmp_path, capsys):
         assert info["/pepper_dcm/RightArm_controller/command"].message_count == summary["tracked_frames"]
         tracked = [r for r in body if r[1] == "1"]
         for (_, msg, stamp), row in zip(bag.read_messages(["/peppertrace/joint_angles"]), tracked):
-            np.testing.assert_allclose(msg.position, [float(v) for v in row[2:]], atol=1e-5)
+            assert tuple(msg.name) == IMITATED_JOINTS
+            np.testing.assert_allclose(msg.position, [float(v) for v in row[4:]], atol=1e-5)
             assert msg.header.stamp == stamp
     img = cv2.imread(str(out / "angles.png"))
     assert img is not None and img.shape[0] > 400
@@ -77,7 +83,7 @@ def test_nobody_gives_untracked_output_and_warning(tmp_path, capsys):
     assert run(folder, "--out", out, "--quiet") == 0
     assert "no person tracked" in capsys.readouterr().err
     rows = read_csv(out / "angles.csv")[1:]
-    assert [r[1] for r in rows] == ["0"] * 3 and all(r[2:] == [""] * 10 for r in rows)
+    assert [r[1:4] for r in rows] == [["0"] * 3] * 3 and all(r[4:] == [""] * 14 for r in rows)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["tracked_frames"] == 0 and summary["frames"] == 3
     assert (out / "angles.png").exists() and (out / "trajectory.bag").exists()

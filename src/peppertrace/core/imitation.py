@@ -98,11 +98,12 @@ def hold_hidden_arms(points, in_view):
 class HeadHands:
     """The seam for the head and the hands: one frame's landmarks -> per part its values.
 
-    `__call__(points, wanted)` returns {"head": (HeadYaw, HeadPitch) or None, "left_hand":
-    (LHand,) or None, "right_hand": (RHand,) or None} for the parts in `wanted`; None when
-    the part cannot be seen. `head` and `hands` are the functions that compute them, each
-    `f(points) -> values or None` (hands: -> {"left_hand": .., "right_hand": ..}); without
-    them (the default until core has them) every part is None, so nothing is sent for it.
+    `__call__(points, wanted, visibility=None)` returns {"head": (HeadYaw, HeadPitch) or
+    None, "left_hand": (LHand,) or None, "right_hand": (RHand,) or None} for the parts in
+    `wanted`; None when the part cannot be seen. `head` and `hands` compute them, each
+    `f(points, visibility) -> values or None` (hands: -> {"left_hand": .., "right_hand":
+    ..}); without one, its parts are always None, so nothing is sent for them.
+    `default_head_hands()` wires core.head and core.hands in.
     """
 
     def __init__(self, head=None, hands=None):
@@ -114,14 +115,14 @@ class HeadHands:
             if hasattr(f, "reset"):
                 f.reset()
 
-    def __call__(self, points, wanted):
+    def __call__(self, points, wanted, visibility=None):
         out = {g: None for g in EXTRA_GROUPS}
         if points is None:
             return out
         if self.head is not None and "head" in wanted:
-            out["head"] = self.head(points)
+            out["head"] = self.head(points, visibility)
         if self.hands is not None and ({"left_hand", "right_hand"} & set(wanted)):
-            both = self.hands(points) or {}
+            both = self.hands(points, visibility) or {}
             for g in ("left_hand", "right_hand"):
                 if g in wanted:
                     out[g] = both.get(g)
@@ -233,8 +234,9 @@ class ImitationPipeline:
         self.extra_safety.reset()
 
     # --- one frame ----------------------------------------------------------------------------
-    def step(self, points, t):
-        """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s)."""
+    def step(self, points, t, visibility=None):
+        """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s), with
+        MediaPipe's visibility (33,) where known (the head and hands use it)."""
         tracked = {g: False for g in GROUP_NAMES}
         view = arms_in_view(points)
         want = {g: view[g] and self.enabled[g] for g in ARM_GROUPS}
@@ -245,17 +247,17 @@ class ImitationPipeline:
                 if want[g]:
                     self.held[GROUP_INDEX[g]] = arm_step.command[GROUP_INDEX[g]]
                     tracked[g] = True
-        self._extras(points, t, tracked)
+        self._extras(points, t, tracked, visibility)
         for g, on in tracked.items():
             self.group_counts[g] += on
         command = self.held.copy() if any(tracked.values()) else None
         return ImitationStep(command, tracked, arm_step)
 
-    def _extras(self, points, t, tracked):
+    def _extras(self, points, t, tracked, visibility):
         wanted = [g for g in EXTRA_GROUPS if self.enabled[g]]
         if not wanted or points is None:
             return
-        values = self.head_hands(points, wanted)
+        values = self.head_hands(points, wanted, visibility)
         seen = [g for g in wanted if values.get(g) is not None]
         if not seen:
             return
@@ -277,6 +279,27 @@ class ImitationPipeline:
             tracked[g] = True
 
 
+class PoseHands:
+    """Both hands' openness from the Pose landmarks (core.hands.HandOpenness, hysteresis
+    included), as the HeadHands seam calls it."""
+
+    def __init__(self):
+        from .hands import HandOpenness
+        self.sides = {"left_hand": HandOpenness("L"), "right_hand": HandOpenness("R")}
+
+    def reset(self):
+        for hand in self.sides.values():
+            hand.reset()
+
+    def __call__(self, points, visibility=None):
+        out = {}
+        for g, hand in self.sides.items():
+            v = hand.update(points, visibility)
+            out[g] = None if v is None else (v,)
+        return out
+
+
 def default_head_hands():
-    """The HeadHands seam with core's head and hand functions where they exist."""
-    return HeadHands()
+    """The HeadHands seam with core's head angles (core.head) and hand openness (core.hands)."""
+    from .head import head_angles
+    return HeadHands(head=head_angles, hands=PoseHands())

@@ -118,7 +118,7 @@ class SkeletalPipeline:
                 if not np.any(np.isfinite(points[list(REQUIRED_LANDMARKS), 2])):
                     # Only then is the whole-image check worth its time.
                     problem = depth_problem(depth, bgr.shape)
-        step = arms.step(points, t)
+        step = arms.step(points, t, None if pose is None else pose.visibility)
         return FrameResult(pose, points, mode, step, problem)
 
     def close(self):
