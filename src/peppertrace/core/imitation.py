@@ -175,6 +175,17 @@ core.arm_pipeline.StepResult (its command has both arms, the hidden one held by 
 retargeter; use `command`)."""
 
 
+def _values(values, n):
+    """`n` finite floats from a seam's answer, or None."""
+    if values is None:
+        return None
+    try:
+        v = np.asarray(values, dtype=float).ravel()
+    except (TypeError, ValueError):
+        return None
+    return v if v.shape == (n,) and np.all(np.isfinite(v)) else None
+
+
 class ImitationPipeline:
     """Per part: arms (retarget -> filter -> safety) and head/hands (seam -> filter -> safety)."""
 
@@ -258,17 +269,17 @@ class ImitationPipeline:
         if not wanted or points is None:
             return
         values = self.head_hands(points, wanted, visibility)
-        seen = [g for g in wanted if values.get(g) is not None]
-        if not seen:
-            return
         base = len(REST_VECTOR)
         x = self.held[base:].copy()
-        for g in seen:
+        seen = []
+        for g in wanted:
             idx = [i - base for i in GROUP_INDEX[g]]
-            v = np.asarray(values[g], dtype=float).ravel()
-            if v.shape != (len(idx),):
-                continue
-            x[idx] = v
+            v = _values(values.get(g), len(idx))
+            if v is not None:   # a part without finite values is not seen: it holds
+                x[idx] = v
+                seen.append(g)
+        if not seen:
+            return
         filtered = np.asarray(self.extra_filter(x, t), dtype=float)
         command, _ = self.extra_safety.apply(filtered, t)
         if command is None:
