@@ -30,10 +30,10 @@ TOPICS = {LEFT: JointTrajectory, RIGHT: JointTrajectory, "/peppertrace/joint_ang
 COUNT = 5
 
 
-def run_unit_test(roscore, rospy, tmp_path, *args):
-    col = Collector(rospy, TOPICS)
+def run_unit_test(roscore, rospy, tmp_path, *args, topics=TOPICS, period=0.4):
+    col = Collector(rospy, topics)
     launch = Launch(roscore, "skeletal_model.launch", "unit_test:=true", f"stub_count:={COUNT}",
-                    "stub_period:=0.4", "stub_wait_for_go:=true", *args,
+                    f"stub_period:={period}", "stub_wait_for_go:=true", *args,
                     log=tmp_path / "launch.log")
     try:
         # Messages sent before this process connects to the node would be lost.
