@@ -83,8 +83,19 @@ def read_run(path):
             elif topic == TOPICS["sim_report"]:
                 out["sim_report"].append((t, json.loads(msg.data)))
             elif topic == TOPICS["angles"]:
-                out["angles"].append((t, msg.header.stamp.to_sec(), list(msg.position)))
+                arms = _arm_angles(msg)
+                if arms is not None:
+                    out["angles"].append((t, msg.header.stamp.to_sec(), arms))
     return out
+
+
+def _arm_angles(msg):
+    """The ten arm angles (ARM_JOINTS order) of a joint-angles message, by name (it also
+    carries the head and hands), or None when it lacks one."""
+    index = {n: i for i, n in enumerate(msg.name)}
+    if not all(j in index and index[j] < len(msg.position) for j in ARM_JOINTS):
+        return None
+    return [msg.position[index[j]] for j in ARM_JOINTS]
 
 
 def read_recording(paths):
@@ -96,10 +107,9 @@ def read_recording(paths):
         with rosbag.Bag(str(p)) as bag:
             for topic, msg, t in bag.read_messages():
                 if topic == TOPICS["angles"]:
-                    names = list(msg.name)
-                    if names == list(ARM_JOINTS):
-                        angles.append((t.to_sec(), msg.header.stamp.to_sec(),
-                                       list(msg.position)))
+                    arms = _arm_angles(msg)
+                    if arms is not None:
+                        angles.append((t.to_sec(), msg.header.stamp.to_sec(), arms))
                 elif topic in arm_of:
                     got = _trajectory(msg, ARMS[arm_of[topic]])
                     if got is not None:
