@@ -15,7 +15,7 @@ from peppertrace.apps import cli, offline
 from peppertrace.core import bezier
 from peppertrace.core import gesture_formats as fmt
 from peppertrace.core.gesture import lead_in_time
-from peppertrace.core.pepper import ARM_JOINTS, joint_limits, max_velocity
+from peppertrace.core.pepper import IMITATED_JOINTS, joint_limits, max_velocity
 from peppertrace.io.naoqi_face import serve
 from peppertrace.ros.gesture_source import load_motion
 
@@ -87,7 +87,8 @@ def assert_one_bezier_call(calls):
 
 def assert_plays_the_recording(curves, bag):
     motion, _, _, _ = load_motion(bag, "/nonexistent")
-    assert sorted(curves) == sorted(ARM_JOINTS) == sorted(motion.names)
+    # offline's trajectory.bag commands the head and hands too (issue 16).
+    assert sorted(curves) == sorted(IMITATED_JOINTS) == sorted(motion.names)
     lead = lead_in_time(motion.names, 1.0)
     for name, (t, q, m) in curves.items():
         assert t[0] > 0 and np.all(np.diff(t) > 0), name
@@ -108,7 +109,7 @@ def test_every_format_from_the_real_recording(recording, tmp_path, capsys):
     # offline's commands are under half Pepper's speed: nothing to re-time at full speed.
     assert "re-timed" not in err and err.count("wrote") == 4
     doc = json.loads((tmp_path / "wave.json").read_text())
-    assert doc["names"] == list(ARM_JOINTS)
+    assert sorted(doc["names"]) == sorted(IMITATED_JOINTS)
     rows = (tmp_path / "wave.csv").read_text().splitlines()
     assert rows[0].split(",") == list(fmt.CSV_COLUMNS)
     assert len(rows) - 1 == sum(len(t) for t in doc["times"])
@@ -149,7 +150,7 @@ def test_choregraphe_script_plays_on_the_naoqi_face(recording, tmp_path):
             "print(len(m.names), len(m.times), len(m.keys))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=60)
-    assert out.stdout.split() == ["10", "10", "10"], out.stderr
+    assert out.stdout.split() == ["14", "14", "14"], out.stderr
 
 
 def test_play_option_plays_the_gesture(recording, tmp_path, capsys):
@@ -202,7 +203,7 @@ def test_report_of_the_real_recording(recording, tmp_path):
     # The skeletal pipeline counted its speed-limited commands itself: the report finds them
     # in the commands alone.
     assert abs(q["speed_limited_commands"] - s["speed_limited"]) <= 2
-    assert set(q["joints"]) == set(ARM_JOINTS)
+    assert set(q["joints"]) == set(IMITATED_JOINTS)
     for name, j in q["joints"].items():
         lo, hi = joint_limits(name)
         assert lo <= j["min"] <= j["max"] <= hi
