@@ -20,8 +20,8 @@ import pytest
 import rosbag
 
 from helpers import REPO, node_env, roslaunch, stop
-from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
-                                     RIGHT_ARM_JOINTS)
+from peppertrace.core.pepper import (LEFT_ARM_JOINTS, MAX_VELOCITY, RIGHT_ARM_JOINTS,
+                                     joint_limits)
 from peppertrace.core import skeletal_config
 from peppertrace.core.recorder_config import load as load_recorder_config
 from peppertrace.core.command_rule import RuleChecker
@@ -127,7 +127,7 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
                 if topic == "/peppertrace/joint_angles":
                     angle_stamps.add(msg.header.stamp.to_nsec())
                     for name, v in zip(msg.name, msg.position):
-                        lo, hi = JOINT_LIMITS[name]
+                        lo, hi = joint_limits(name)
                         assert math.isfinite(v) and lo <= v <= hi
                 if topic == "/mediapipe/image_feed":
                     feed_stamps.add(msg.header.stamp.to_nsec())

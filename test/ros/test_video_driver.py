@@ -10,7 +10,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
+from peppertrace.core.pepper import IMITATED_JOINTS, joint_limits
 
 sys.path.insert(0, str(Path(__file__).parent))
 from skeletal_helpers import REPO, Collector, Launch, last_status, wait_for  # noqa: E402
@@ -40,9 +40,9 @@ def play(roscore, rospy, tmp_path, video, frames, fps):
 def check_angles(msgs):
     assert msgs
     for m in msgs:
-        assert tuple(m.name) == ARM_JOINTS
+        assert tuple(m.name) == IMITATED_JOINTS
         for name, v in zip(m.name, m.position):
-            lo, hi = JOINT_LIMITS[name]
+            lo, hi = joint_limits(name)
             assert np.isfinite(v) and lo <= v <= hi
 
 

@@ -12,7 +12,7 @@ import pytest
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 
-from peppertrace.core.pepper import ARM_JOINTS, JOINT_LIMITS
+from peppertrace.core.pepper import IMITATED_JOINTS, joint_limits
 from peppertrace.ros.realsense_bag_writer import write_realsense_bag
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -96,8 +96,8 @@ def test_an_old_realsense_bag_drives_the_skeletal_model_with_depth(
     angles = col.get("/peppertrace/joint_angles")
     assert angles
     for m in angles:
-        assert tuple(m.name) == ARM_JOINTS
-        assert all(np.isfinite(v) and JOINT_LIMITS[n][0] <= v <= JOINT_LIMITS[n][1]
+        assert tuple(m.name) == IMITATED_JOINTS
+        assert all(np.isfinite(v) and joint_limits(n)[0] <= v <= joint_limits(n)[1]
                    for n, v in zip(m.name, m.position))
 
 
