@@ -152,3 +152,15 @@ def test_filters_run_on_the_head_and_hands_vector_too():
     with pytest.raises(ValueError, match=r"expected \(4,\)"):
         f(np.zeros(10), 1.0)
     assert tuple(GROUP_NAMES) == ("left_arm", "right_arm", "head", "left_hand", "right_hand")
+
+
+def test_head_and_hands_start_from_the_measured_pose_at_their_speed():
+    from peppertrace.core.pepper import OTHER_JOINTS_AT_REST, REST_POSTURE
+    pose = {**REST_POSTURE, **OTHER_JOINTS_AT_REST, "HeadYaw": -1.5}
+    pipe = ImitationPipeline("none", FPS, speed_fraction=0.5)
+    pipe.reset(FPS, pose)
+    first = pipe.step(WORLD[0], 0.0, VIS[0])
+    assert first.tracked["head"]
+    yaw = first.command[GROUP_INDEX["head"][0]]
+    # The person looks about ahead: the head starts toward it, one frame's step at most.
+    assert -1.5 < yaw <= -1.5 + max_velocity("HeadYaw") * 0.5 / FPS + 1e-9

@@ -145,9 +145,12 @@ class ExtraSafety:
         self.max_step_speed = [speeds[j] * float(speed_fraction) for j in self.joints]
         self.reset()
 
-    def reset(self, last=None):
+    def reset(self, last=None, first_dt=None):
+        """Start again; from `last` (the measured pose of these joints) when known, whose
+        first step is then speed-limited over `first_dt` s (one frame period)."""
         self.last = None if last is None else [float(v) for v in last]
         self.last_t = None
+        self._first_dt = first_dt if last is not None else None
 
     def apply(self, vector, t):
         """(command list or None when refused, {joint: wanted} of the clamped joints)."""
@@ -157,11 +160,13 @@ class ExtraSafety:
         q = self.rule.clamp(dict(zip(self.joints, x)), {})
         c = [q[j] for j in self.joints]
         clamped = {j: a for j, a, b in zip(self.joints, x, c) if a != b}
-        if self.last is not None and self.last_t is not None:
-            dt = max(float(t) - self.last_t, 0.0)
+        dt = None
+        if self.last is not None:
+            dt = self._first_dt if self.last_t is None else max(float(t) - self.last_t, 0.0)
+        if dt is not None:
             c = [min(max(v, l - s * dt), l + s * dt)
                  for v, l, s in zip(c, self.last, self.max_step_speed)]
-        self.last, self.last_t = c, float(t)
+        self.last, self.last_t, self._first_dt = c, float(t), None
         return list(c), clamped
 
 
@@ -231,7 +236,8 @@ class ImitationPipeline:
         """Start the safety stages from the robot's measured `pose` ({joint: angle})."""
         self.arms.seed(pose)
         if pose and all(j in pose for j in EXTRA_JOINTS):
-            self.extra_safety.reset([pose[j] for j in EXTRA_JOINTS])
+            self.extra_safety.reset([pose[j] for j in EXTRA_JOINTS],
+                                    first_dt=1.0 / self.arms.rate_hz)
 
     def _new_extra_filter(self):
         from .filters import SwitchableFilter
