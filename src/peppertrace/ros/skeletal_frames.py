@@ -48,7 +48,7 @@ class FrameWorker:
             try:   # nothing here may stop the worker: a reset or a frame that fails is told
                 if reset:   # a new demonstration starts from where the arms are
                     self.pipeline.reset(self.frame_rate() or 15.0, pose=self.output.reset())
-                    self.watch.person = None
+                    self.watch.forget_person()
                 if new_filter:
                     try:
                         self.pipeline.set_filter(new_filter)
@@ -132,24 +132,23 @@ class FrameWorker:
     def _handle_result(self, res, stamp, received):
         if res.problem:
             self.report_once(f"depth:{res.problem.split(':')[0]}", res.problem)
+        self.tracked = dict(res.groups)
         if res.command is None:
             self.stats["untracked"] += 1
-            lost = self.watch.person_lost(res.pose is not None)
-            if lost:
-                self.event(*lost)
-            return
-        with self._camera_lock:   # atomic with camera_lost: no command after it
-            if self._stale(received):
-                return
-            self.publish_command(res.command, stamp)
-        found = self.watch.person_found()
-        if found:
-            self.event(*found)
+        else:
+            with self._camera_lock:   # atomic with camera_lost: no command after it
+                if self._stale(received):
+                    return
+                self.publish_command(res.command, stamp,
+                                     [g for g, on in res.groups.items() if on])
+        # Per arm, and person_found / person_lost for any arm / none (core.camera_session).
+        for event in self.watch.arm_events(res.groups, res.pose is not None):
+            self.event(*event)
 
-    def publish_command(self, command, stamp):
-        """The arm commands and joint angles (ros/messages.py, as `peppertrace offline` writes
-        them); nothing for a command with a non-finite value."""
-        messages = self.output.messages(command, stamp, self.frame_rate())
+    def publish_command(self, command, stamp, groups=None):
+        """The tracked parts' commands and the joint angles (ros/messages.py, as `peppertrace
+        offline` writes them); nothing for a command with a non-finite value."""
+        messages = self.output.messages(command, stamp, self.frame_rate(), groups)
         for topic, msg in messages:
             self.publishers[topic].publish(msg)
         if messages:

@@ -84,13 +84,12 @@ class SkeletalModelNode(FrameWorker):
         self._started = time.monotonic()
 
         c = cfg
-        self.publishers = {
-            c["left_arm_command_topic"]: rospy.Publisher(c["left_arm_command_topic"],
-                                                         JointTrajectory, queue_size=1),
-            c["right_arm_command_topic"]: rospy.Publisher(c["right_arm_command_topic"],
-                                                          JointTrajectory, queue_size=1),
-            c["joint_angles_topic"]: rospy.Publisher(c["joint_angles_topic"], JointState,
-                                                     queue_size=10)}
+        # One controller topic per part (arms, head, hands: ros/messages.py) and the angles.
+        self.publishers = {t: rospy.Publisher(t, JointTrajectory, queue_size=1)
+                           for t in self.output.group_topics.values()}
+        self.publishers[c["joint_angles_topic"]] = rospy.Publisher(
+            c["joint_angles_topic"], JointState, queue_size=10)
+        self.tracked = {g: False for g in self.output.group_topics}
         self.pub_feed = rospy.Publisher(c["skeletal_model_feed_topic"], Image, queue_size=1)
         self.feed = SkeletalFeed(self.pub_feed, c["min_visibility"], c["feed_width"],
                                  self.stages.feed)
@@ -198,6 +197,7 @@ class SkeletalModelNode(FrameWorker):
                 "filter": self.pipeline.filter_name, "filtered_frames": counts["tracked"],
                 "clamped": counts["clamped"], "speed_limited": counts["speed_limited"],
                 "refused": counts["refused"], "person": self.watch.person,
+                "tracked": dict(self.tracked),
                 "camera_ok": self.watch.camera_ok, "frame_rate": self.frame_rate(),
                 "processing_fps": self.processing_rate(),
                 "latency_p50_s": p50, "latency_p95_s": p95,
