@@ -27,7 +27,10 @@ RIGHT = "/pepper_dcm/RightArm_controller/command"
 TOPICS = {LEFT: JointTrajectory, RIGHT: JointTrajectory, "/peppertrace/joint_angles": JointState,
           "/skeletal_model/status": String, "/peppertrace/skeletal_model/events": String,
           "/gui/system_logs": String}
-COUNT = 5
+# Enough rounds for the output to settle on the repeated photo: the wrists are held at 0 until
+# MediaPipe's hand landmarks are confident (its tracking raises their visibility over the
+# first frames), then the mean filter's window has to hold only confident frames.
+COUNT = 8
 
 
 def run_unit_test(roscore, rospy, tmp_path, *args, topics=TOPICS, period=0.4):
@@ -77,7 +80,7 @@ def test_photo_of_a_person_gives_both_arm_commands(roscore, rospy_node, tmp_path
     # settled on the repeated photo.
     assert status["filtered_frames"] >= 3
     last = np.array([m.points[0].positions for m in left[-2:]])
-    assert np.allclose(last[0], last[1], atol=0.05)
+    assert np.allclose(last[0], last[1], atol=0.05), [m.points[0].positions for m in left]
     # Arms out to the sides: shoulder rolls open outward on both sides.
     assert left[-1].points[0].positions[1] > 0.2 and right[-1].points[0].positions[1] < -0.2
     events = [m.data for m in col.get("/peppertrace/skeletal_model/events")]
