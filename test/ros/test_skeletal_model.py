@@ -76,7 +76,7 @@ def test_photo_of_a_person_gives_both_arm_commands(roscore, rospy_node, tmp_path
     for m in right:
         check_arm(m, RIGHT_ARM_JOINTS)
     assert len(angles) == COUNT
-    # The filter's window (3 frames for the default mean filter) filled, and its output
+    # The default mean filter's window filled, and its output
     # settled on the repeated photo.
     assert status["filtered_frames"] >= 3
     last = np.array([m.points[0].positions for m in left[-2:]])
