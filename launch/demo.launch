@@ -6,8 +6,10 @@
        also starts a private roscore and writes the report; by hand:
          roslaunch peppertrace demo.launch data_dir:=/tmp/demo -->
   <arg name="video" default="$(find peppertrace)/.cache/samples/pose2sim/videos/cam01.mp4"/>
-  <!-- The sample clip is 1.7 s at 60 fps: looped at its real rate it stands for a camera. -->
+  <!-- The sample clip is 1.7 s at 60 fps: looped at its real pace, every other frame (a
+       30 fps camera's frames, video_camera_fps), it stands for a camera. -->
   <arg name="video_loop" default="true"/>
+  <arg name="video_camera_fps" default="30"/>
   <arg name="video_fps" default="0"/>
   <arg name="video_max_frames" default="0"/>
   <arg name="video_width" default="360"/>   <!-- 1080x1920 phone frames scaled to 360x640 -->
@@ -26,6 +28,7 @@
   <include file="$(find peppertrace)/launch/skeletal_model.launch">
     <arg name="video" value="$(arg video)"/>
     <arg name="video_fps" value="$(arg video_fps)"/>
+    <arg name="video_camera_fps" value="$(arg video_camera_fps)"/>
     <arg name="video_loop" value="$(arg video_loop)"/>
     <arg name="video_max_frames" value="$(arg video_max_frames)"/>
     <arg name="video_width" value="$(arg video_width)"/>

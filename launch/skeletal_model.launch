@@ -22,6 +22,8 @@
   <arg name="stub_wait_for_go" default="false"/>   <!-- tests: publish once ~go is set -->
   <!-- Video driver. -->
   <arg name="video_fps" default="0"/>   <!-- 0: the recorded rate (image folders: 15) -->
+  <!-- The camera the video stands for: frames beyond this rate are dropped by their times. -->
+  <arg name="video_camera_fps" default="30"/>
   <arg name="video_loop" default="false"/>
   <arg name="video_max_frames" default="0"/>   <!-- 0: every frame -->
   <arg name="video_width" default="0"/>   <!-- 0: as recorded; else scaled to this width -->
@@ -49,6 +51,7 @@
           output="screen">
       <param name="path" value="$(arg video)"/>
       <param name="fps" value="$(arg video_fps)"/>
+      <param name="camera_fps" value="$(arg video_camera_fps)"/>
       <param name="loop" value="$(arg video_loop)"/>
       <param name="max_frames" value="$(arg video_max_frames)"/>
       <param name="width" value="$(arg video_width)"/>

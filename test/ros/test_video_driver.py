@@ -134,3 +134,21 @@ def test_a_looped_clip_is_kept_in_memory_up_to_a_limit():
     for f in frames:
         small.keep(f)
     assert not small.usable and small.full
+
+
+def test_a_60_fps_clip_plays_as_a_30_fps_camera_at_its_real_pace():
+    """play() with the camera's rate: every other frame of a 60 fps source, each published
+    when its own time comes (not every frame, and not in slow motion)."""
+    import time
+    from peppertrace.ros.video_driver import FrameCache, play
+    from peppertrace.io.sources import Frame
+    source = FrameCache(60.0)
+    for i in range(30):
+        source.keep(Frame(i / 60, np.full((2, 2, 3), i, np.uint8), None, None, None))
+    played = []
+    start = time.monotonic()
+    n = play(source, lambda f: played.append((time.monotonic() - start, f)), rate=30)
+    assert n == 15 and [f.t for _, f in played] == [i / 60 for i in range(0, 30, 2)]
+    # Never early: each frame waits for its time (how late depends on the machine).
+    assert all(at >= f.t - 0.002 for at, f in played)
+    assert play(source, lambda f: None, rate=0) == 30   # 0: every frame

@@ -27,6 +27,10 @@ _TOPICS = {
 VIDEO_DRIVER = {
     "path": (str, "", "RealSense .bag/.db3, a video or a folder of images to play (required)"),
     "fps": (float, 0.0, "playback rate; 0: the recorded rate (image folders 15)", non_negative),
+    "camera_fps": (float, 30.0, "the camera it stands for: a recording made faster plays "
+                                "only the frames a camera at this rate would deliver (by "
+                                "their times, core/camera_rate.py); 0: every frame",
+                   non_negative),
     "loop": (bool, False, "start over at the end"),
     "max_frames": (int, 0, "stop after this many frames; 0: all", non_negative),
     "width": (int, 0, "scale frames to this width, keeping the aspect ratio; 0: as recorded",

@@ -78,6 +78,9 @@ def validate_trajectory(joint_names, points, arm=None):
             f"{other} arm joints sent to the {arm} arm controller: send them to the "
             f"{'LeftArm' if other == 'left' else 'RightArm'}_controller")
     points = list(points)
+    fast = _well_formed(names, points)
+    if fast is not None:
+        return (names,) + fast
     if points and not names:
         raise TrajectoryRejected(f"trajectory has {len(points)} points but no joint names: "
                                  "fill joint_names")
@@ -110,6 +113,24 @@ def validate_trajectory(joint_names, points, arm=None):
         times[i - 1] = t
         positions[i - 1] = values
     return names, times, positions
+
+
+def _well_formed(names, points):
+    """(times, positions) when every point is right, checked as whole arrays (50 commands a
+    second go through here); None sends the trajectory to the point-by-point checks, which
+    name the first problem."""
+    if not points or not names:
+        return None
+    try:
+        times = np.array([float(t) for t, _ in points])
+        positions = np.array([tuple(v) for _, v in points], dtype=float)
+    except (TypeError, ValueError):
+        return None
+    if (positions.shape != (len(points), len(names)) or not np.isfinite(times).all()
+            or not np.isfinite(positions).all() or times[0] < 0
+            or (len(times) > 1 and not (np.diff(times) > 0).all())):
+        return None
+    return times, positions
 
 
 class SimController:

@@ -16,6 +16,10 @@ from peppertrace.core.interfaces import InterfaceError
 from peppertrace.paths import demonstration_chart
 
 RECORDER = "Demo Recorder"
+# How often the loop looks at the world when no trigger comes (a trigger wakes it at once):
+# the guards behind the GUI's "allowed" map (frames arriving, a replay ending) change at
+# human pace, and asking every guard costs more than the idle node should.
+POLL_S = 0.2
 
 
 class DemonstrationRecorder:
@@ -97,13 +101,12 @@ class DemonstrationRecorder:
     def spin(self):
         for handler in self.inputs:
             handler.start()
-        rate_s = 0.05
         told = None
         try:
             while not rospy.is_shutdown():
                 try:
                     # The chart refuses what fails in it; this only catches the loop's own parts.
-                    self.chart.drain(timeout=rate_s)
+                    self.chart.drain(timeout=POLL_S)
                     # Guards read the world (frames arriving, replay state): publish changes.
                     self.display.state_changed(self.snapshot())
                     if self._state_asked.is_set():
@@ -114,7 +117,7 @@ class DemonstrationRecorder:
                     if str(exc) != told:
                         told = str(exc)
                         rospy.logerr(f"[{RECORDER}] {type(exc).__name__}: {exc}")
-                    rospy.sleep(rate_s)
+                    rospy.sleep(POLL_S)
         finally:
             self.close()
 

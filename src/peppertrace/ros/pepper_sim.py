@@ -5,7 +5,10 @@ Thin shell around peppertrace.core.sim_controller: trajectories in, /joint_state
 figure image. Its parameters are the keys of config/pepper_sim.yaml (private namespace).
 """
 import json
+import math
 import threading
+import time
+import warnings
 
 import rospy
 from sensor_msgs.msg import Image, JointState
@@ -18,6 +21,20 @@ from peppertrace.io import stick_figure
 from peppertrace.ros.images import bgr_message
 
 REPORT_MIN_INTERVAL_S = 0.2
+CLAMP_WARN_INTERVAL_S = 1.0
+
+
+def synchronous_publisher(topic, msg_class):
+    """A publisher that writes each small message to its subscribers in the caller's thread.
+
+    rospy's queued publisher hands every message to one thread per subscriber: at 50 Hz those
+    wake-ups cost more than the simulation. A joint state is a few hundred bytes that a local
+    socket takes at once, so there is nothing to queue; rospy warns about queue_size=None
+    because a slow subscriber then blocks the caller, which a small message never does.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SyntaxWarning)
+        return rospy.Publisher(topic, msg_class, queue_size=None)
 
 
 class PepperSim:
@@ -27,11 +44,15 @@ class PepperSim:
         self.ctl = SimController()
         self.names = list(ARM_JOINTS) + list(OTHER_JOINTS_AT_REST)
         self.others = list(OTHER_JOINTS_AT_REST.values())
-        self.state_pub = rospy.Publisher(cfg["joint_states_topic"], JointState, queue_size=10)
+        self.state_pub = synchronous_publisher(cfg["joint_states_topic"], JointState)
         self.report_pub = rospy.Publisher(cfg["report_topic"], String, queue_size=1, latch=True)
         self.figure_pub = None
         if cfg["stick_figure_rate_hz"] > 0:
             self.figure_pub = rospy.Publisher(cfg["stick_figure_topic"], Image, queue_size=1)
+        # One message, refilled each tick (publish serialises it at once): 50 of them a second.
+        self._state = JointState(name=self.names)
+        self._zeros = [0.0] * len(self.others)
+        self._clamped_untold, self._clamp_told_at = 0, -math.inf
         self._reported = None
         self._reported_at = 0.0
         self._fk_warned = False
@@ -55,8 +76,18 @@ class PepperSim:
                               "current motion)", topic, exc)
                 return
         if clamped:
+            self._warn_clamped(clamped, topic)
+
+    def _warn_clamped(self, clamped, topic):
+        """At most one warning a second (a stream of 30 clamped commands a second would cost
+        more in logging than in simulating); the count says how many were clamped."""
+        self._clamped_untold += clamped
+        now = time.monotonic()
+        if now - self._clamp_told_at >= CLAMP_WARN_INTERVAL_S:
             rospy.logwarn("pepper_sim clamped %d requested position(s) on %s to Pepper's joint "
-                          "limits", clamped, topic)
+                          "limits%s", self._clamped_untold, topic,
+                          "" if self._clamp_told_at == -math.inf else " in the last second")
+            self._clamped_untold, self._clamp_told_at = 0, now
 
     def publish_report(self, force=False):
         with self.lock:
@@ -77,11 +108,10 @@ class PepperSim:
         now = rospy.get_time()
         with self.lock:
             pos, vel = self.ctl.step(now)
-        msg = JointState()
+        msg = self._state
         msg.header.stamp = rospy.Time.from_sec(now) if now else rospy.Time.now()
-        msg.name = self.names
-        msg.position = list(pos) + self.others
-        msg.velocity = list(vel) + [0.0] * len(self.others)
+        msg.position = pos.tolist() + self.others
+        msg.velocity = vel.tolist() + self._zeros
         self.state_pub.publish(msg)
         self.publish_report()
 
@@ -104,13 +134,15 @@ class PepperSim:
         timer = None
         if self.figure_pub is not None:
             timer = rospy.Timer(rospy.Duration(1.0 / self.cfg["stick_figure_rate_hz"]), self.draw)
-        rate = rospy.Rate(self.cfg["rate_hz"])
+        period = 1.0 / self.cfg["rate_hz"]
+        due = time.monotonic()
         try:
             while not rospy.is_shutdown():
                 self.tick()
-                rate.sleep()
-        except rospy.ROSInterruptException:
-            pass
+                # Ticks on a fixed grid, one plain sleep each (rospy.Rate asks the ROS clock
+                # several times a tick); a late tick does not make the next ones crowd.
+                due = max(due + period, time.monotonic() - period)
+                time.sleep(max(0.0, due - time.monotonic()))
         finally:
             if timer is not None:
                 timer.shutdown()

@@ -8,7 +8,6 @@ import threading
 import time
 
 import rospy
-from sensor_msgs.msg import Image
 from std_msgs.msg import String
 from std_srvs.srv import SetBool
 
@@ -35,7 +34,9 @@ class RosSkeletalModelSwitch(interfaces.SkeletalModelSwitch):
     def setup(self, post):
         super().setup(post)
         self._subs = [
-            rospy.Subscriber(self.color_topic, Image, self._on_frame, queue_size=1,
+            # Only the arrival counts: AnyMsg leaves the pixels undecoded (an Image would
+            # build a 0.7 MB message 30 times a second in an otherwise idle node).
+            rospy.Subscriber(self.color_topic, rospy.AnyMsg, self._on_frame, queue_size=1,
                              buff_size=2 ** 24),
             rospy.Subscriber(self.events_topic, String, self._on_event, queue_size=10),
         ]

@@ -5,7 +5,9 @@ colour (16UC1 millimetres) and CameraInfo; a plain video or an image folder give
 (the skeletal model then switches to MediaPipe's world landmarks by itself). Frames are
 stamped with the time they are published, like a live camera's.
 
-Parameters: ~path (required), ~fps (0: the recorded rate; image folders 15), ~loop (false),
+Parameters: ~path (required), ~fps (0: the recorded rate; image folders 15), ~camera_fps
+(30: a recording made faster, such as a 60 fps phone clip, plays as a 30 fps camera would
+deliver it, every other frame; 0: every frame), ~loop (false),
 ~max_frames (0: all), ~width (0: as recorded; else frames are scaled to this width, keeping
 the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherwise),
 ~color_topic, ~depth_topic, ~info_topic, ~frame_id (what it publishes on), ~bag_color_topic and
@@ -17,6 +19,7 @@ import time
 
 import rospy
 
+from ..core.camera_rate import camera_frames
 from ..core.depth import depth_in_millimetres, scale_intrinsics
 from ..io.sources import SourceError
 from .realsense_bag import open_recording
@@ -67,16 +70,21 @@ class FrameCache:
         return iter(self.frames)
 
 
-def play(source, publish, fps=None, stop=lambda: False):
-    """Call publish(frame) for each frame at the source's pace; returns frames played."""
+def play(source, publish, fps=None, stop=lambda: False, rate=None, start_delay=0.0):
+    """Call publish(frame) for each frame at the source's pace; returns frames played.
+
+    `fps` changes the pace (slow motion: every frame, each `1 / fps` apart); `rate` is the
+    camera's: only the frames a camera at `rate` Hz would deliver are published
+    (core/camera_rate.py), the rest are neither converted nor sent. Between frames the
+    thread sleeps until the next one is due (no spinning).
+    """
     period_scale = 1.0 if not fps else source.fps / fps
-    start = time.monotonic()
+    start = time.monotonic() + start_delay
     n = 0
-    for frame in source:
+    for frame in camera_frames(source, rate, time_of=lambda f: f.t * period_scale):
         if stop():
             break
-        due = start + frame.t * period_scale
-        delay = due - time.monotonic()
+        delay = start + frame.t * period_scale - time.monotonic()
         if delay > 0:
             time.sleep(delay)
         publish(frame)
@@ -92,17 +100,21 @@ def publish_frame(camera, frame):
 
 
 def run(camera, path, fps=None, loop=False, max_frames=None, width=0, color_topic=None,
-        depth_topic=None):
+        depth_topic=None, rate=None):
     """Play `path` on `camera` (a CameraPublisher) until done or shutdown; the exit status.
 
-    Looping plays from the frames kept in memory when they fit (FrameCache), else from the
-    file again.
+    `rate`: the camera's frame rate (frames resampled by time, see play). Looping plays
+    from the frames kept in memory when they fit (FrameCache: the kept frames only, scaled
+    and converted once), else from the file again; a pass starts one camera period after
+    the last one ended, as a camera's next frame would.
     """
     total = 0
     cache = None
+    gap = 1.0 / rate if rate else 0.0
     while not rospy.is_shutdown():
         if cache is not None and cache.usable:
-            total += play(cache, lambda f: publish_frame(camera, f), fps, rospy.is_shutdown)
+            total += play(cache, lambda f: publish_frame(camera, f), fps, rospy.is_shutdown,
+                          rate, start_delay=gap)
             continue
         try:
             source = open_recording(path, fps=fps, max_frames=max_frames,
@@ -114,7 +126,8 @@ def run(camera, path, fps=None, loop=False, max_frames=None, width=0, color_topi
             if total == 0:
                 mode = "depth" if source.has_depth else "no depth: world landmarks"
                 rospy.loginfo(f"video_driver: playing {source.describe()} ({mode})"
-                              + (f", scaled to {width} px wide" if width else ""))
+                              + (f", scaled to {width} px wide" if width else "")
+                              + (f", as a {rate:g} fps camera" if rate else ""))
             if loop and cache is None:
                 cache = FrameCache(source.fps)
             keep = cache.keep if cache is not None and not cache.full else (lambda f: None)
@@ -124,7 +137,8 @@ def run(camera, path, fps=None, loop=False, max_frames=None, width=0, color_topi
                 keep(frame)
                 publish_frame(camera, frame)
             try:
-                total += play(source, resized, fps, rospy.is_shutdown)
+                total += play(source, resized, fps, rospy.is_shutdown, rate,
+                              start_delay=gap if total else 0.0)
             except SourceError as exc:
                 rospy.logerr(f"video_driver: {exc}")
                 return 1

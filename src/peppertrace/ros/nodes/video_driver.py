@@ -31,7 +31,8 @@ def main():
     return video_driver.run(camera, p["path"], fps=p["fps"] or None, loop=p["loop"],
                             max_frames=p["max_frames"] or None, width=p["width"],
                             color_topic=p["bag_color_topic"] or None,
-                            depth_topic=p["bag_depth_topic"] or None)
+                            depth_topic=p["bag_depth_topic"] or None,
+                            rate=p["camera_fps"] or None)
 
 
 if __name__ == "__main__":
