@@ -380,7 +380,7 @@ def test_plot_buffers_fill_and_stay_bounded(window, publisher, qtbot):
     assert len(w.bridge.measured) == cap
     t, v = w.bridge.commanded.snapshot()
     assert v.shape == (cap, len(ARM_JOINTS)) and np.all(np.diff(t) >= 0)
-    qtbot.waitUntil(lambda: w.plots.commanded_curves[3].getData()[1] is not None
+    qtbot.waitUntil(lambda: len(w.plots.commanded_curves[3].getData()[1])
                     and np.isclose(w.plots.commanded_curves[3].getData()[1][-1], last[3]),
                     timeout=3000)
     xs, ys = w.plots.commanded_curves[3].getData()

@@ -1,9 +1,10 @@
 """Sample traffic for the GUI: a waving gesture as commanded and measured angles.
 
 `python -m peppertrace.bench.gui_feed --duration 20` publishes /peppertrace/joint_angles at
-30 Hz and /joint_states at 50 Hz (a 0.15 s lag behind the commands, like a real arm), for the
-GUI benchmark and the screenshot. The left elbow straightens to its limit now and then, so the
-limit highlight shows.
+30 Hz, /joint_states at 50 Hz (a 0.15 s lag behind the commands, like a real arm) and the
+skeletal model's feed at 15 fps (360x640 bgr8, the demo's portrait frames: a moving test
+pattern), for the GUI benchmark and the screenshot. The left elbow straightens to its limit
+now and then, so the limit highlight shows.
 """
 import argparse
 import sys
@@ -11,29 +12,54 @@ import time
 
 import numpy as np
 
-from peppertrace.core.pepper import ARM_JOINTS, OTHER_JOINTS_AT_REST
+from peppertrace.core.pepper import ARM_JOINTS, IMITATED_JOINTS, OTHER_JOINTS_AT_REST
 from peppertrace.core.synthetic import gesture
 from peppertrace.core import topics
+
+def _feed_frames(width, height, count=15):
+    """Feed messages to cycle through: a bar that moves, so every frame differs."""
+    from sensor_msgs.msg import Image
+    out = []
+    for i in range(count):
+        img = np.full((height, width, 3), 40, np.uint8)
+        y = (i * height) // count
+        img[y:y + height // 10, :, 1] = 200
+        out.append(Image(height=height, width=width, encoding="bgr8", is_bigendian=0,
+                         step=3 * width, data=img.tobytes()))
+    return out
+
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="seconds (0: forever)")
     parser.add_argument("--angles-hz", type=float, default=30.0)
     parser.add_argument("--states-hz", type=float, default=50.0)
+    parser.add_argument("--feed-hz", type=float, default=15.0, help="0: no feed images")
+    parser.add_argument("--feed-size", default="360x640", help="WIDTHxHEIGHT")
+    parser.add_argument("--feed-topic", default=topics.SKELETON_FEED)
+    parser.add_argument("--imitated", action="store_true",
+                        help="command the head and hands too (IMITATED_JOINTS)")
     parser.add_argument("--angles-topic", default=topics.JOINT_ANGLES)
     parser.add_argument("--states-topic", default=topics.JOINT_STATES)
     args = parser.parse_args(argv)
 
     import rospy
-    from sensor_msgs.msg import JointState
+    from sensor_msgs.msg import Image, JointState
 
     rospy.init_node("gui_feed", anonymous=True, disable_signals=True)
     cmd_pub = rospy.Publisher(args.angles_topic, JointState, queue_size=10)
     meas_pub = rospy.Publisher(args.states_topic, JointState, queue_size=10)
+    feed_pub = rospy.Publisher(args.feed_topic, Image, queue_size=1)
+    frames = _feed_frames(*(int(v) for v in args.feed_size.split("x")))
+    never = float("inf")
     others = list(OTHER_JOINTS_AT_REST)
+    names = IMITATED_JOINTS if args.imitated else ARM_JOINTS
     rng = np.random.default_rng(0)
     start = time.monotonic()
-    next_cmd = next_meas = start
+    next_cmd = next_meas = next_feed = start
+    if not args.feed_hz:
+        next_feed = never
+    n_feed = 0
     while not rospy.is_shutdown():
         now = time.monotonic()
         t = now - start
@@ -41,7 +67,11 @@ def main(argv=None):
             break
         if now >= next_cmd:
             next_cmd += 1.0 / args.angles_hz
-            cmd_pub.publish(JointState(name=list(ARM_JOINTS), position=gesture(t).tolist()))
+            q = gesture(t).tolist()
+            if args.imitated:   # head turning and nodding a little, hands opening
+                q += [0.4 * np.sin(0.7 * t), -0.2 + 0.1 * np.sin(0.9 * t),
+                      0.5 + 0.3 * np.sin(1.1 * t), 0.5 + 0.3 * np.cos(1.1 * t)]
+            cmd_pub.publish(JointState(name=list(names), position=q))
         if now >= next_meas:
             next_meas += 1.0 / args.states_hz
             q = gesture(max(0.0, t - 0.15)) + rng.normal(0.0, 0.01, len(ARM_JOINTS))
@@ -49,7 +79,13 @@ def main(argv=None):
                              position=list(OTHER_JOINTS_AT_REST.values()) + q.tolist())
             msg.header.stamp = rospy.Time.now()
             meas_pub.publish(msg)
-        time.sleep(max(0.0, min(next_cmd, next_meas) - time.monotonic()))
+        if now >= next_feed:
+            next_feed += 1.0 / args.feed_hz
+            msg = frames[n_feed % len(frames)]
+            msg.header.stamp = rospy.Time.now()
+            feed_pub.publish(msg)
+            n_feed += 1
+        time.sleep(max(0.0, min(next_cmd, next_meas, next_feed) - time.monotonic()))
     return 0
 
 

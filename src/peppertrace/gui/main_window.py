@@ -13,6 +13,10 @@ from peppertrace.gui import log_history, model, panels
 from peppertrace.gui.slots import guarded
 from peppertrace.gui.stick_figure import figure_positions
 
+# The stick figure follows the newest command at most this often: an antialiased figure
+# costs a few milliseconds to paint, and 15 poses a second move as smoothly to the eye as 30.
+FIGURE_MAX_HZ = 15.0
+
 STYLE = """
 QMainWindow, QWidget { background: #202124; color: #e0e0e0; }
 QGroupBox { border: 1px solid #3c3c3c; border-radius: 4px; margin-top: 14px; padding: 4px; }
@@ -41,6 +45,7 @@ class MainWindow(QMainWindow):
         self.ignore_state = False
         self.redraw_count = 0
         self._seen = {"commanded": -1, "frame": -1}
+        self._figure_at = -np.inf
         self._closed = False
         self._history_taken = False
         self.shortcuts = dict(config["button_shortcuts"])
@@ -276,8 +281,10 @@ class MainWindow(QMainWindow):
         since = now - self.config["plot_window_s"]
         b = self.bridge
         self.plots.update_data(now, b.commanded.snapshot(since), b.measured.snapshot(since))
-        if b.commanded.version != self._seen["commanded"]:
+        if (b.commanded.version != self._seen["commanded"]
+                and now - self._figure_at >= 1.0 / FIGURE_MAX_HZ):
             self._seen["commanded"] = b.commanded.version
+            self._figure_at = now
             self._update_figure(b.commanded.latest())
         version, frame = b.frame.get()
         if version != self._seen["frame"] and frame is not None:

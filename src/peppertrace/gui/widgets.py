@@ -1,6 +1,7 @@
 """Small widgets: status light, coloured log box, camera feed view."""
 import html
 
+import numpy as np
 from PyQt5.QtCore import QRectF, QSize, Qt
 from PyQt5.QtGui import QColor, QImage, QPainter, QTextCursor
 from PyQt5.QtWidgets import QHBoxLayout, QLabel, QPlainTextEdit, QSizePolicy, QWidget
@@ -88,6 +89,7 @@ class FeedView(QWidget):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.image = None
+        self._pixels = self._scaled = self._scaled_for = None
         self.frames_shown = 0
         self.setMinimumSize(160, 120)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
@@ -97,10 +99,21 @@ class FeedView(QWidget):
 
     def set_frame(self, bgr):
         h, w, _ = bgr.shape
-        # copy(): the QImage must own its pixels once the numpy frame goes away.
-        self.image = QImage(bgr.data, w, h, 3 * w, QImage.Format_BGR888).copy()
+        # The QImage reads the frame's own pixels (no copy; _pixels keeps them alive); Qt
+        # scales it once to the widget's size here, so a repaint only copies the result.
+        self._pixels = np.ascontiguousarray(bgr)
+        self.image = QImage(self._pixels.data, w, h, self._pixels.strides[0],
+                            QImage.Format_BGR888)
+        self._scaled = None
         self.frames_shown += 1
         self.update()
+
+    def _scaled_image(self):
+        if self._scaled is None or self._scaled_for != self.size():
+            self._scaled = self.image.scaled(self.size(), Qt.KeepAspectRatio,
+                                             Qt.SmoothTransformation)
+            self._scaled_for = self.size()
+        return self._scaled
 
     def paintEvent(self, event):
         p = QPainter(self)
@@ -111,8 +124,5 @@ class FeedView(QWidget):
                        "No skeletal model feed yet\n(shown while demonstrating "
                        "with a person in view)")
             return
-        size = self.image.size().scaled(self.size(), Qt.KeepAspectRatio)
-        x = (self.width() - size.width()) // 2
-        y = (self.height() - size.height()) // 2
-        p.setRenderHint(QPainter.SmoothPixmapTransform)
-        p.drawImage(QRectF(x, y, size.width(), size.height()), self.image)
+        img = self._scaled_image()
+        p.drawImage((self.width() - img.width()) // 2, (self.height() - img.height()) // 2, img)
