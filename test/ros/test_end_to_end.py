@@ -243,6 +243,15 @@ def test_quick_demo_writes_a_complete_report(tmp_path, robot):
     assert bags and all(b.is_file() and b.suffix == ".bag" for b in bags)
     assert (out / "logs").is_dir() and (out / "run.bag").is_file()
     assert summary["robot"] == robot
+    # Beside MediaPipe alone on the same frames, and each node's CPU from /proc.
+    perf = summary["performance"]
+    alone = perf["mediapipe_alone"]
+    assert alone["rate"] == 30 and 0 < alone["fps"] <= 30 and alone["frames_done"] > 0
+    assert perf["imitation"]["fps_ratio"] > 0
+    assert perf["imitation"]["latency_p95_result"] in ("MET", "MISSED")
+    for node in ("video_driver", "skeletal_model", "recorder"):
+        assert perf["cpu"][node]["percent_core"] >= 0, perf["cpu"]
+    assert perf["cpu"]["window"] == "demonstrating"
     if robot == "naoqi":   # ALMotion moved the face's arm, then DISCONNECT restored it
         face = summary["naoqi_face"]
         assert face["accepted"] > summary["commands_published"]

@@ -42,7 +42,7 @@ def _meets(value, target):
     except ValueError:
         return ""
     ok = {"<=": value <= limit, "<": value < limit, ">=": value >= limit, ">": value > limit}.get(op)
-    return "" if ok is None else ("ok" if ok else "MISSED")
+    return "" if ok is None else ("MET" if ok else "MISSED")
 
 
 def main(argv=None):

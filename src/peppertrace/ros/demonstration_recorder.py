@@ -105,13 +105,13 @@ class DemonstrationRecorder:
         try:
             while not rospy.is_shutdown():
                 try:
-                    # The chart refuses what fails in it; this only catches the loop's own parts.
-                    self.chart.drain(timeout=POLL_S)
                     # Guards read the world (frames arriving, replay state): publish changes.
                     self.display.state_changed(self.snapshot())
                     if self._state_asked.is_set():
                         self._state_asked.clear()
                         self.display.republish()
+                    # The chart refuses what fails in it; this only catches the loop's own parts.
+                    self.chart.drain(timeout=POLL_S)
                     told = None
                 except Exception as exc:  # noqa: BLE001 -- the node outlives every failure
                     if str(exc) != told:

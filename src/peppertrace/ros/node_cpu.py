@@ -24,10 +24,12 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def node_pid(name, timeout_s=2.0):
-    """The pid of the running node `name` (e.g. "/video_driver"), or None."""
+def node_pid(name, master_uri=None):
+    """The pid of the running node `name` (e.g. "/video_driver"), or None.
+
+    `master_uri`: the master to ask (default: this process's ROS_MASTER_URI)."""
     try:
-        with xmlrpc.client.ServerProxy(rosgraph.get_master_uri()) as master:
+        with xmlrpc.client.ServerProxy(master_uri or rosgraph.get_master_uri()) as master:
             code, _, uri = master.lookupNode(_CALLER, name)
             if code != 1:
                 return None
@@ -48,8 +50,9 @@ class CpuSampler:
     later are found when they appear): `share(name, start, end)` is the % of one core a node
     used between two wall-clock times (time.time(), as ROS and rosbag stamp)."""
 
-    def __init__(self, names, period_s=0.5):
+    def __init__(self, names, period_s=0.5, master_uri=None):
         self.names = list(names)
+        self.master_uri = master_uri
         self.period_s = period_s
         self.samples = {n: [] for n in self.names}   # name -> [(wall time, cpu seconds, pid)]
         self.loads = []
@@ -72,7 +75,7 @@ class CpuSampler:
             for name in self.names:
                 pid = self._pids.get(name)
                 if pid is None:
-                    pid = self._pids[name] = node_pid(name)
+                    pid = self._pids[name] = node_pid(name, self.master_uri)
                 cpu = cpu_seconds(pid) if pid else None
                 if cpu is None:
                     self._pids.pop(name, None)   # gone (or not yet there): look again

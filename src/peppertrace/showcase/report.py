@@ -323,8 +323,12 @@ def write_report(out, run_bag, recording_paths, extra=None):
     plot_angles(out / "angles.png", recording, run)
     summary["contact_sheet_moments"] = contact_sheet(out / "contact_sheet.png", recording)
     summary["quality"] = quality_summary(out, recording_paths)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_json) + "\n")
+    rewrite_summary(out, summary)
     return summary
+
+
+def rewrite_summary(out, summary):
+    (Path(out) / "summary.json").write_text(json.dumps(summary, indent=2, default=_json) + "\n")
 
 
 def _json(value):

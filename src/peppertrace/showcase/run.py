@@ -28,6 +28,10 @@ from peppertrace.paths import package_root
 DEFAULT_VIDEO = Path(".cache") / "samples" / "pose2sim" / "videos" / "cam01.mp4"
 # 60 frames of 60 fps video: one second, played over and over.
 QUICK = {"video_max_frames": 60, "record_s": 2.0}
+# The camera the sample clip stands for (launch/demo.launch's video_width, video_camera_fps):
+# MediaPipe alone is measured on these very frames (showcase/baseline.py).
+DEMO_WIDTH, CAMERA_FPS = 360, 30.0
+BASELINE_S = {"quick": 2.0, "full": 8.0}
 
 
 class DemoError(RuntimeError):
@@ -186,12 +190,17 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
     core = start(["roscore", "-p", str(port)], env, out / "logs" / "roscore.out")
     procs = []
     face_report = None
+    from peppertrace.ros.node_cpu import CpuSampler
+    from peppertrace.showcase.performance import NODES
+    sampler = CpuSampler(NODES.values(), master_uri=env["ROS_MASTER_URI"])
     try:
         wait_master(env, core)
+        sampler.start()
         recorder = record_run(env, run_bag, out / "logs" / "run_bag.out")
         procs.append(recorder)
         args = [f"video:={video.resolve()}", f"data_dir:={data}", f"result:={result_path}",
-                f"gui:={'true' if gui else 'false'}"]
+                f"gui:={'true' if gui else 'false'}", f"video_width:={DEMO_WIDTH}",
+                f"video_camera_fps:={CAMERA_FPS:g}"]
         if robot == "naoqi":
             face, face_port = start_naoqi_face(env, out / "logs" / "naoqi_face.out")
             procs.append(face)
@@ -233,10 +242,12 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
         if robot == "naoqi":
             face_report = naoqi_face_report(face_port)
     finally:
+        sampler.stop()
         for p in procs:
             stop(p)
         stop(core)
     ran_s = time.monotonic() - started
+    alone = _mediapipe_alone(video, root, quick)
     result = _script_result(result_path, gui, launch_log)
     paths = result.get("recording_paths") or _newest_recording(data)
     if not paths:
@@ -250,7 +261,27 @@ def run(out, video, gui=False, quick=False, record_s=None, timeout_s=170, root=N
         "recording_bags": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out)
                            else str(p) for p in paths],
         "script_ok": result.get("ok")})
+    from peppertrace.showcase.performance import performance
+    from peppertrace.showcase.report import read_run, rewrite_summary
+    summary["performance"] = performance(summary, read_run(run_bag)["states"], sampler, alone)
+    rewrite_summary(out, summary)
     return summary
+
+
+def _mediapipe_alone(video, root, quick):
+    """MediaPipe alone on the demo's frames, right after the run (None if it cannot run)."""
+    from peppertrace.core import skeletal_config
+    from peppertrace.showcase.baseline import camera_frames_of, mediapipe_alone
+    try:
+        model = skeletal_config.load(str(root / "config" / "skeletal_model.yaml"))["model"]
+        frames = camera_frames_of(video, DEMO_WIDTH, CAMERA_FPS,
+                                  QUICK["video_max_frames"] if quick else None)
+        say(f"MediaPipe alone on the same {len(frames)} frames at {CAMERA_FPS:g} fps ...")
+        return mediapipe_alone(frames, model, CAMERA_FPS,
+                               BASELINE_S["quick" if quick else "full"])
+    except Exception as exc:  # noqa: BLE001 - the demo's report stands without it
+        say(f"could not measure MediaPipe alone: {type(exc).__name__}: {exc}")
+        return None
 
 
 def _naoqi_figures(report):
@@ -310,6 +341,9 @@ def main(argv=None):
     for k in keys:
         v = summary.get(k)
         say(f"  {k:28s} {v:.1f}" if isinstance(v, float) else f"  {k:28s} {v}")
+    from peppertrace.showcase.performance import lines
+    for line in lines(summary.get("performance") or {}):
+        say(line)
     what = ("the GUI session" if args.gui else
             f"connected to the simulated Pepper{' through NAOqi' if args.robot == 'naoqi' else ''}, "
             "demonstrated, recorded "
