@@ -73,3 +73,14 @@ def test_cpu_seconds_of_this_process_grow_and_a_gone_pid_is_none():
     sum(i * i for i in range(300000))
     assert cpu_seconds(os.getpid()) >= before
     assert cpu_seconds(2 ** 22 + 12345) is None
+
+
+def test_the_demo_fps_counts_frames_processed_while_recording():
+    from peppertrace.showcase.report import fps_while
+    states = [(0.0, ["Logger_NotRecording"]), (10.0, ["Logger_Recording"]),
+              (20.0, ["Logger_NotRecording"])]
+    # Slow first inferences before the recording, then 25 frames a second.
+    status = [(t, {"processed": 2 * t if t < 10 else 20 + 25 * (t - 10)}) for t in range(25)]
+    run = {"states": states, "status": status}
+    assert fps_while(run, "Logger_Recording") == pytest.approx(25.0)
+    assert fps_while({"states": states[:1], "status": status}, "Logger_Recording") is None

@@ -180,16 +180,32 @@ def replay_tracking(run, recording):
     return result
 
 
+def fps_while(run, state):
+    """Frames processed per second between the first and last skeletal model status (1 Hz)
+    heard while `state` was active, from its `processed` counter; None when too short."""
+    window = state_window(run["states"], state)
+    if window is None:
+        return None
+    start, end = window[0], window[1] if window[1] is not None else math.inf
+    inside = [(t, s["processed"]) for t, s in run["status"]
+              if start <= t <= end and "processed" in s]
+    if len(inside) < 2 or inside[-1][0] <= inside[0][0]:
+        return None
+    return (inside[-1][1] - inside[0][1]) / (inside[-1][0] - inside[0][0])
+
+
 def summarise(run, recording, extra=None):
     status = run["status"][-1][1] if run["status"] else {}
     fps_values = [s.get("processing_fps") for _, s in run["status"] if s.get("processing_fps")]
+    recording_fps = fps_while(run, "Logger_Recording")
     sim = run["sim_report"][-1][1] if run["sim_report"] else {}
     p50, p95 = latency_ms(recording["angles"])
     track = replay_tracking(run, recording)
     summary = {
         "frames": status.get("processed"),
         "tracked_frames": (status["processed"] - status.get("untracked", 0)) if status else None,
-        "fps": float(np.median(fps_values)) if fps_values else None,
+        "fps": (recording_fps if recording_fps is not None
+                else float(np.median(fps_values)) if fps_values else None),
         "latency_ms_p50": p50,
         "latency_ms_p95": p95,
         "commands_published": status.get("published"),
@@ -209,8 +225,10 @@ def summarise(run, recording, extra=None):
         "replay": track,
         "method": {
             "frames": "skeletal model status: frames run through MediaPipe while demonstrating",
-            "fps": "median of the skeletal model's processing_fps (last 30 inferences) while "
-                   "demonstrating",
+            "fps": "frames through the skeletal model per second while recording (its "
+                   "status counters at the first and last status inside the recording; the "
+                   "first seconds of demonstrating hold MediaPipe's first, slow inferences), "
+                   "else the median of its processing_fps while demonstrating",
             "latency_ms": "rosbag receive time of /peppertrace/joint_angles minus its header "
                           "stamp (= the camera image's stamp) over the recording",
             "commands_clamped/refused": "the simulated Pepper's /pepper_sim/report at the end "
