@@ -89,3 +89,10 @@ def test_the_default_is_the_ten_arm_joints_left_arm_first_column(qtbot):
     layout = w.ci.layout
     left = [layout.itemAt(r, 0).titleLabel.text for r in range(5)]
     assert left == list(LEFT_ARM_JOINTS)
+
+
+def test_default_columns_split_the_joints_in_halves():
+    from peppertrace.gui.plots import default_columns
+    assert default_columns(ARM_JOINTS) == (LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS)
+    assert default_columns(("HeadYaw", "HeadPitch", "LHand", "RHand")) == (
+        ("HeadYaw", "HeadPitch"), ("LHand", "RHand"))

@@ -29,8 +29,7 @@ from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem
 os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
 import pyqtgraph as pg  # noqa: E402
 
-from peppertrace.core.pepper import (ARM_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS,  # noqa: E402
-                                     joint_limits)
+from peppertrace.core.pepper import ARM_JOINTS, joint_limits  # noqa: E402
 from peppertrace.gui.buffers import at_limit  # noqa: E402
 
 # One-pixel cosmetic pens: a thicker line is stroked as a polygon, which more than doubles
@@ -50,9 +49,10 @@ MIN_POINTS = 50  # however narrow a plot, it gets this many points
 
 
 def default_columns(joints):
-    """Left-side joints (L...) in the first column, the others in the second."""
-    left = tuple(j for j in joints if j in LEFT_ARM_JOINTS or j.startswith("L"))
-    return left, tuple(j for j in joints if j not in left)
+    """The first half of `joints` in the first column, the rest in the second (ARM_JOINTS:
+    the left arm, then the right)."""
+    half = (len(joints) + 1) // 2
+    return tuple(joints[:half]), tuple(joints[half:])
 
 
 def thin(n, most):
@@ -65,7 +65,7 @@ def thin(n, most):
 
 class JointPlots(pg.GraphicsLayoutWidget):
     """One plot per joint of `joints` (the order of the data's columns), laid out in
-    `columns` (sequences of joint names; default: left-side joints, then the others)."""
+    `columns` (sequences of joint names; default: default_columns)."""
 
     def __init__(self, window_s, margin, parent=None, joints=ARM_JOINTS, columns=None):
         super().__init__(parent)
