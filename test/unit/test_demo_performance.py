@@ -63,7 +63,8 @@ def test_cpu_shares_per_process_and_against_targets():
     assert s.share("/pepper_sim") == pytest.approx(5.0)   # (0.1 + 0.4) s over 10 s
     assert s.share("/video_driver", 20, 30) is None
     section = cpu_section(s, (0, 10))
-    assert section["video_driver"] == {"percent_core": 5.0, "target": "<= 10", "result": "MET"}
+    assert section["video_driver"] == {"percent_core": 5.0, "target": "<= 10", "result": "MET",
+                                       "window": "demonstrating"}
     assert section["load_average_1min"] == 2.0 and "recorder" not in section
 
 
@@ -84,3 +85,18 @@ def test_the_demo_fps_counts_frames_processed_while_recording():
     run = {"states": states, "status": status}
     assert fps_while(run, "Logger_Recording") == pytest.approx(25.0)
     assert fps_while({"states": states[:1], "status": status}, "Logger_Recording") is None
+
+
+def test_the_recorder_is_measured_while_it_idles_recording():
+    from peppertrace.showcase.performance import idle_window
+    states = [(0.0, ["Logger_NotRecording"]), (4.0, ["Logger_Recording"]),
+              (12.0, ["Logger_NotRecording"])]
+    assert idle_window(states) == (4.0, 11.0)
+    assert idle_window(states[:2]) is None and idle_window(states[:1]) is None
+    s = CpuSampler(["/demonstration_recorder"])
+    # Busy (starting the recording) before 4 s, 3% of a core while recording.
+    s.samples["/demonstration_recorder"] = [(t, (0.5 * t if t <= 4 else 2 + 0.03 * (t - 4)), 3)
+                                            for t in range(13)]
+    row = cpu_section(s, (0, 12), idle_window(states))["recorder"]
+    assert row["percent_core"] == pytest.approx(3.0) and row["window"] == "recording (idle)"
+    assert row["result"] == "MET"

@@ -3,8 +3,9 @@
 Runs the scripted demo (python -m peppertrace.showcase.run --headless, its own roscore) into
 a temporary folder and prints its summary's performance section (showcase/performance.py):
 fps and latency p95 against MediaPipe alone on the same frames at the same camera rate,
-measured right after the run, and the % of one core of the video driver, the recorder, the
-simulated Pepper and the skeletal model while demonstrating, with the load average.
+measured right after the run, and the % of one core of the video driver, the simulated
+Pepper and the skeletal model while demonstrating and of the recorder while it idles
+(recording), with the load average. On failure the launch log's end is shown.
 """
 import json
 import os
@@ -27,8 +28,10 @@ def bench_demo():
                                "--out", str(out)], env=env, capture_output=True, text=True,
                               timeout=400, cwd=REPO)
         if proc.returncode != 0 or not (out / "summary.json").exists():
+            log = out / "logs" / "launch.out"
+            tail = log.read_text(errors="replace")[-1500:] if log.exists() else ""
             raise RuntimeError(f"make demo failed (exit {proc.returncode}): "
-                               f"{(proc.stdout + proc.stderr)[-1500:]}")
+                               f"{proc.stdout[-800:]}\nlaunch log: {tail}")
         summary = json.loads((out / "summary.json").read_text())
     return rows(summary.get("performance") or {})
 
@@ -54,6 +57,6 @@ def rows(perf):
     for key in ("video_driver", "recorder", "pepper_sim", "skeletal_model"):
         row = cpu.get(key)
         if row:
-            out.append((f"demo cpu {key} while demonstrating ({load})", row["percent_core"],
-                        "% core", row.get("target")))
+            out.append((f"demo cpu {key} while {row.get('window', 'demonstrating')} ({load})",
+                        row["percent_core"], "% core", row.get("target")))
     return out

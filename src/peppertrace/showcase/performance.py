@@ -5,9 +5,10 @@
   stamp) beside MediaPipe alone on the same frames fed at the same camera rate, measured
   right after the run (showcase/baseline.py); targets: fps >= 0.9x, p95 <= alone + 35 ms;
 - CPU: % of one core of the video driver, skeletal model, simulated Pepper and GUI while
-  demonstrating, and of the recorder node (its own process: the rosbag record children
-  that write the bags are not counted), from /proc/<pid>/stat sampled during the run
-  (ros/node_cpu.py), with the machine's load average over the same stretch.
+  demonstrating, and of the recorder node while it idles in the run: recording (the rosbag
+  record children that write the bags are its only work then, and they are not counted),
+  the last second cut off as that is where STOP_RECORD stops them; from /proc/<pid>/stat
+  sampled during the run (ros/node_cpu.py), with the machine's load average.
 """
 from peppertrace.showcase.baseline import targets
 
@@ -30,15 +31,33 @@ def demonstrating_window(states):
     return (start, None) if start is not None else None
 
 
-def cpu_section(sampler, window):
-    """{node: {percent_core, target, result}} over `window`, plus the load average."""
+def idle_window(states, state="Logger_Recording", stopping_s=1.0):
+    """(start, end) of the first `state` stretch, its last `stopping_s` cut off; or None."""
+    start = end = None
+    for t, active in states:
+        if state in active and start is None:
+            start = t
+        elif state not in active and start is not None:
+            end = t
+            break
+    if start is None or end is None or end - stopping_s <= start:
+        return None
+    return start, end - stopping_s
+
+
+def cpu_section(sampler, window, idle=None):
+    """{node: {percent_core, target, result, window}} over `window` (the recorder over
+    `idle` when given), plus the load average over `window`."""
     start, end = window or (None, None)
     out = {}
     for key, name in NODES.items():
-        pct = sampler.share(name, start, end)
+        w = idle if key == "recorder" and idle else (start, end)
+        pct = sampler.share(name, *w)
         if pct is None:
             continue
-        row = {"percent_core": pct}
+        row = {"percent_core": pct,
+               "window": "recording (idle)" if w is idle else
+               ("demonstrating" if window else "whole run")}
         if key in CPU_TARGETS:
             row["target"] = f"<= {CPU_TARGETS[key]:g}"
             row["result"] = "MET" if pct <= CPU_TARGETS[key] else "MISSED"
@@ -51,7 +70,7 @@ def cpu_section(sampler, window):
 def performance(summary, states, sampler, alone):
     """The section for summary.json (`alone`: baseline.mediapipe_alone's result or None)."""
     window = demonstrating_window(states)
-    section = {"cpu": cpu_section(sampler, window) if sampler else None}
+    section = {"cpu": cpu_section(sampler, window, idle_window(states)) if sampler else None}
     if alone is not None:
         section["mediapipe_alone"] = alone
         section["imitation"] = targets(summary.get("fps"), summary.get("latency_ms_p95"),
@@ -83,7 +102,8 @@ def lines(section):
         row = cpu.get(key)
         if row:
             out.append(f"  cpu {key:15s} {row['percent_core']:5.1f} % core"
-                       + (f" (target {row['target']}) {row['result']}" if "target" in row else ""))
+                       + (f" (target {row['target']}) {row['result']}" if "target" in row else "")
+                       + ("" if row["window"] == cpu["window"] else f" ({row['window']})"))
     if cpu:
         out.append(f"  (cpu over the {cpu['window']} stretch, load average "
                    f"{cpu['load_average_1min']})")
