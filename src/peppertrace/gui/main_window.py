@@ -15,6 +15,10 @@ from peppertrace.gui.bridge import PART_JOINTS
 from peppertrace.gui.stick_figure import figure_positions
 from peppertrace.gui.tracked import Tracking
 
+# The stick figure follows the newest command at most this often: an antialiased figure
+# costs a few milliseconds to paint, and 15 poses a second move as smoothly to the eye as 30.
+FIGURE_MAX_HZ = 15.0
+
 STYLE = """
 QMainWindow, QWidget { background: #202124; color: #e0e0e0; }
 QGroupBox { border: 1px solid #3c3c3c; border-radius: 4px; margin-top: 14px; padding: 4px; }
@@ -44,6 +48,7 @@ class MainWindow(QMainWindow):
         self.redraw_count = 0
         self._seen = {"commanded": -1, "parts": -1, "frame": -1}
         self.tracking = Tracking()
+        self._figure_at = -np.inf
         self._closed = False
         self._history_taken = False
         self.shortcuts = dict(config["button_shortcuts"])
@@ -299,8 +304,10 @@ class MainWindow(QMainWindow):
         self.part_plots.update_data(now, b.parts_commanded.snapshot(since),
                                     b.parts_measured.snapshot(since))
         versions = (b.commanded.version, b.parts_commanded.version)
-        if versions != (self._seen["commanded"], self._seen["parts"]):
+        if (versions != (self._seen["commanded"], self._seen["parts"])
+                and now - self._figure_at >= 1.0 / FIGURE_MAX_HZ):
             self._seen["commanded"], self._seen["parts"] = versions
+            self._figure_at = now
             self._update_figure(b.commanded.latest(), b.parts_commanded.latest())
         version, frame = b.frame.get()
         if version != self._seen["frame"] and frame is not None:
