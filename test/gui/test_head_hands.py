@@ -49,10 +49,10 @@ def test_head_and_hand_plots_follow_their_topics_against_their_limits(window, pu
     qtbot.waitUntil(lambda: np.allclose(w.bridge.parts_measured.latest(),
                                         [0.145, -0.1, 0.4, 0.6]), timeout=10000)
     curve = w.part_plots.commanded_curves[0]
-    qtbot.waitUntil(lambda: curve.getData()[1] is not None
+    qtbot.waitUntil(lambda: curve.getData()[1] is not None and len(curve.getData()[1])
                     and np.isclose(curve.getData()[1][-1], 0.29), timeout=5000)
     measured = w.part_plots.measured_curves[3]
-    qtbot.waitUntil(lambda: measured.getData()[1] is not None
+    qtbot.waitUntil(lambda: measured.getData()[1] is not None and len(measured.getData()[1])
                     and np.isclose(measured.getData()[1][-1], 0.6), timeout=5000)
     # The stick figure shows where the head looks and how open the left hand is.
     qtbot.waitUntil(lambda: w.stick.positions is not None and "Gaze" in w.stick.positions,
