@@ -190,3 +190,13 @@ def test_hand_openness_hysteresis_on_real_hands(hands, pose):
     blind = vis.copy()
     blind[15:23] = 0.1
     assert h.update(pts, blind) is None
+
+
+def test_pose_only_openness_reads_a_whole_persons_spread_hand_open(pose):
+    """The live pipeline's path (MediaPipe Pose's four hand points, no MediaPipe Hands) on a
+    whole person: Messi's spread left hand reads open. (Its closed end has no real photo: no
+    registry package searched shows a whole person making a fist; test/data/README.md.)"""
+    pts, vis = _points(pose, "messi")
+    h = HandOpenness("L")
+    opened = h.update(pts, vis)
+    assert opened is not None and opened > 0.7, opened
