@@ -6,8 +6,8 @@ body), LWristYaw at its limit in 42% of the imitated frames (median +1.74 rad) a
 60 fps; scripts/fetch_sample.py) of each front view goes through `peppertrace offline`
 (MediaPipe Pose in tracking mode, the retargeting with its wrist hold, the filter and the
 safety rule) and the wrist yaws in angles.csv must stay clear of the limits. His hands hang or
-swing with the arms, never turned a quarter turn from the thigh (judged by eye; what he does
-with them: test/data/README.md).
+swing with the arms, relaxed; none of the frames looked at by eye shows a palm turned forward
+or up (test/data/README.md).
 
 The same clips give the head through the whole pipeline: the two views (52 deg apart by the
 calibration, test_head_views.py) see one head turn on the shoulders, so HeadYaw and HeadPitch
