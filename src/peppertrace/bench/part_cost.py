@@ -105,8 +105,10 @@ def part_runs(points, vis):
     seen = record_inputs(points, vis)
     times = [k / RATE_HZ for k in range(len(points))]
 
+    pipe = make_pipeline()
+
     def total():
-        pipe = make_pipeline()
+        pipe.reset()    # a new demonstration: fresh filters, safety and holds
         for p, t, v in zip(points, times, vis):
             pipe.step(p, t, v)
 
