@@ -47,44 +47,90 @@ MIN_FACE_VISIBILITY = 0.5
 MAX_AWAY = 0.3
 
 
+# Plain floats on 3-vectors: a numpy call on one costs more than the arithmetic (per frame).
+_isfinite, _sqrt = math.isfinite, math.sqrt
+
+
 def _unit(v):
-    n = float(np.linalg.norm(v))
+    x, y, z = v
+    n = _sqrt(x * x + y * y + z * z)
     if not 0.0 < n < math.inf:
         return None
-    return v / n
+    return (x / n, y / n, z / n)
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _rows(points):
+    """(33, 3) landmarks as a list of [x, y, z] lists of floats (a ValueError naming the
+    expected shape otherwise)."""
+    pts = points if isinstance(points, np.ndarray) and points.dtype == np.float64 else \
+        np.asarray(points, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 25:
+        raise ValueError(f"landmarks have shape {pts.shape}: expected (33, 3) MediaPipe Pose "
+                         "landmarks (x, y, z per row, NaN rows for landmarks not found)")
+    return pts.tolist()
+
+
+def _finite(*vectors):
+    for v in vectors:
+        if not (_isfinite(v[0]) and _isfinite(v[1]) and _isfinite(v[2])):
+            return False
+    return True
+
+
+def _body_frame(rows):
+    ls, rs, lh, rh = (rows[i] for i in _BODY)
+    if not _finite(ls, rs, lh, rh):
+        return None
+    by = _unit((ls[0] - rs[0], ls[1] - rs[1], ls[2] - rs[2]))
+    if by is None:
+        return None
+    up = [0.5 * (ls[k] + rs[k] - lh[k] - rh[k]) for k in range(3)]
+    d = up[0] * by[0] + up[1] * by[1] + up[2] * by[2]
+    bz = _unit((up[0] - d * by[0], up[1] - d * by[1], up[2] - d * by[2]))
+    if bz is None:
+        return None
+    return _cross(by, bz), by, bz
 
 
 def body_frame(pts):
-    """(x, y, z) unit axes of the body frame from (33, 3) landmarks, or None (see module)."""
-    ls, rs, lh, rh = (pts[i] for i in _BODY)
-    if not all(np.all(np.isfinite(p)) for p in (ls, rs, lh, rh)):
+    """(x, y, z) unit axes (3-tuples) of the body frame from (33, 3) landmarks, or None (see
+    module)."""
+    return _body_frame(_rows(pts))
+
+
+def _head_frame(rows, vis, min_visibility):
+    le, leo, re, reo, ml, mr = (rows[i] for i in _FACE_USED)
+    if not _finite(le, leo, re, reo, ml, mr):
         return None
-    by = _unit(ls - rs)
-    if by is None:
+    if vis is not None:
+        if not sum(vis[i] for i in _FACE_USED) / len(_FACE_USED) >= min_visibility:
+            return None
+    left = _unit((leo[0] - reo[0], leo[1] - reo[1], leo[2] - reo[2]))
+    if left is None:
         return None
-    up = 0.5 * (ls + rs - lh - rh)
-    bz = _unit(up - (up @ by) * by)
-    if bz is None:
+    rise = [0.5 * (le[k] + re[k] - ml[k] - mr[k]) for k in range(3)]
+    d = rise[0] * left[0] + rise[1] * left[1] + rise[2] * left[2]
+    up = _unit((rise[0] - d * left[0], rise[1] - d * left[1], rise[2] - d * left[2]))
+    if up is None:
         return None
-    return np.cross(by, bz), by, bz
+    return _cross(left, up), left, up
+
+
+def _vis_list(visibility):
+    if visibility is None:
+        return None
+    if isinstance(visibility, np.ndarray):
+        return visibility.astype(float, copy=False).ravel().tolist()
+    return [float(v) for v in visibility]
 
 
 def head_frame(pts, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
-    """(forward, left, up) unit axes of the head from the face landmarks, or None."""
-    if not np.all(np.isfinite(pts[list(_FACE_USED)])):
-        return None
-    if visibility is not None:
-        vis = np.asarray(visibility, dtype=float)
-        if not float(np.mean(vis[list(_FACE_USED)])) >= min_visibility:
-            return None
-    left = _unit(pts[L_EYE_OUTER] - pts[R_EYE_OUTER])
-    rise = 0.5 * (pts[L_EYE] + pts[R_EYE] - pts[MOUTH_LEFT] - pts[MOUTH_RIGHT])
-    if left is None:
-        return None
-    up = _unit(rise - (rise @ left) * left)
-    if up is None:
-        return None
-    return np.cross(left, up), left, up
+    """(forward, left, up) unit axes (3-tuples) of the head from the face landmarks, or None."""
+    return _head_frame(_rows(pts), _vis_list(visibility), min_visibility)
 
 
 def head_angles(points, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
@@ -96,19 +142,23 @@ def head_angles(points, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
     `min_visibility`, it looks away from the camera (MAX_AWAY), or the frames are degenerate. Both angles
     are clipped into HEAD_YAW_RANGE and HEAD_PITCH_RANGE.
     """
-    pts = np.asarray(points, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 25:
-        raise ValueError(f"landmarks have shape {pts.shape}: expected (33, 3) MediaPipe Pose "
-                         "landmarks (x, y, z per row, NaN rows for landmarks not found)")
-    body = body_frame(pts)
-    head = head_frame(pts, visibility, min_visibility) if body is not None else None
+    return angles_from_rows(_rows(points), _vis_list(visibility), min_visibility)
+
+
+def angles_from_rows(rows, vis=None, min_visibility=MIN_FACE_VISIBILITY):
+    """head_angles on landmarks already as a list of [x, y, z] float lists (`rows`) and
+    visibility as a list of floats or None: the pipeline converts a frame once for all parts."""
+    body = _body_frame(rows)
+    head = _head_frame(rows, vis, min_visibility) if body is not None else None
     if head is None:
         return None
     bx, by, bz = body
     fwd = head[0]
     if fwd[2] > MAX_AWAY:
         return None
-    fx, fy, fz = float(fwd @ bx), float(fwd @ by), float(fwd @ bz)
+    fx = fwd[0] * bx[0] + fwd[1] * bx[1] + fwd[2] * bx[2]
+    fy = fwd[0] * by[0] + fwd[1] * by[1] + fwd[2] * by[2]
+    fz = fwd[0] * bz[0] + fwd[1] * bz[1] + fwd[2] * bz[2]
     yaw = math.atan2(fy, fx)
     pitch = math.atan2(-fz, math.hypot(fx, fy)) - NEUTRAL_PITCH
     if not (math.isfinite(yaw) and math.isfinite(pitch)):
