@@ -52,26 +52,46 @@ def _ramp(x, lo, hi):
     return min(1.0, max(0.0, (x - lo) / (hi - lo)))
 
 
+def _dist(a, b):
+    x, y, z = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+    return math.sqrt(x * x + y * y + z * z)
+
+
 def openness_from_pose(points, side, visibility=None, min_visibility=MIN_HAND_VISIBILITY):
     """Raw openness in [0, 1] of arm `side` ("L"/"R") from MediaPipe Pose landmarks, or None."""
     rows = _ROWS[side]
-    pts = np.asarray(points, dtype=float)
+    pts = points if isinstance(points, np.ndarray) and points.dtype == np.float64 else \
+        np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 25:
         raise ValueError(f"landmarks have shape {pts.shape}: expected (33, 3) MediaPipe Pose "
                          "landmarks (x, y, z per row, NaN rows for landmarks not found)")
-    if visibility is not None:
-        vis = np.asarray(visibility, dtype=float)
-        if not float(vis[list(rows[1:])].min()) >= min_visibility:
-            return None
-    elbow, wrist, pinky, index, thumb = (pts[r] for r in rows)
-    if not np.all(np.isfinite(pts[list(rows)])):
+    return _openness(pts.tolist(), rows, _vis_list(visibility), min_visibility)
+
+
+def _vis_list(visibility):
+    if visibility is None:
         return None
-    fore = float(np.linalg.norm(wrist - elbow))
+    if isinstance(visibility, np.ndarray):
+        return visibility.astype(float, copy=False).ravel().tolist()
+    return [float(v) for v in visibility]
+
+
+def _openness(pts, rows, vis, min_visibility):
+    """openness_from_pose on a list of [x, y, z] rows (plain floats: a numpy call on a
+    3-vector costs more than its arithmetic, and this runs per hand per frame)."""
+    if vis is not None:
+        for r in rows[1:]:
+            if not vis[r] >= min_visibility:
+                return None
+    elbow, wrist, pinky, index, thumb = (pts[r] for r in rows)
+    for p in (elbow, wrist, pinky, index, thumb):
+        if not (math.isfinite(p[0]) and math.isfinite(p[1]) and math.isfinite(p[2])):
+            return None
+    fore = _dist(wrist, elbow)
     if not fore > 0.0:
         return None
-    length = (np.linalg.norm(pinky - wrist) + np.linalg.norm(index - wrist) +
-              np.linalg.norm(thumb - wrist)) / 3.0
-    ratio = float(length) / fore
+    length = (_dist(pinky, wrist) + _dist(index, wrist) + _dist(thumb, wrist)) / 3.0
+    ratio = length / fore
     if not math.isfinite(ratio):
         return None
     return _ramp(ratio, CLOSED_RATIO, OPEN_RATIO)
@@ -118,6 +138,15 @@ class HandOpenness:
         raw = openness_from_hand21(hand21) if hand21 is not None else None
         if raw is None:
             raw = openness_from_pose(points, self.side, visibility, self.min_visibility)
+        return self.from_raw(raw)
+
+    def update_rows(self, rows, vis=None):
+        """`update` on landmarks already as a list of [x, y, z] float lists and visibility as
+        a list of floats (or None): one conversion per frame shared by both hands."""
+        return self.from_raw(_openness(rows, _ROWS[self.side], vis, self.min_visibility))
+
+    def from_raw(self, raw):
+        """The command for one frame's raw openness (None: the hand is not seen)."""
         if raw is None:
             self._state = None
             return None
