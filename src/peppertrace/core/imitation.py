@@ -20,6 +20,7 @@ import numpy as np
 
 from .landmarks import (L_ELBOW, L_HIP, L_INDEX, L_PINKY, L_SHOULDER, L_WRIST, R_ELBOW, R_HIP,
                         R_INDEX, R_PINKY, R_SHOULDER, R_WRIST)
+from .pose_parts import PoseHands, PoseHead, landmark_rows, visibility_list
 from .pepper import (HEAD_JOINTS, HAND_JOINTS, IMITATED_JOINTS, JOINT_GROUPS,
                      OTHER_JOINTS_AT_REST, REST_VECTOR, joint_limits, max_velocity)
 
@@ -36,6 +37,9 @@ TORSO_ROWS = (L_SHOULDER, R_SHOULDER, L_HIP, R_HIP)
 _HAND_ROWS = {"left_arm": (L_PINKY, L_INDEX), "right_arm": (R_PINKY, R_INDEX)}
 _INDEX = {name: i for i, name in enumerate(IMITATED_JOINTS)}
 GROUP_INDEX = {g: [_INDEX[j] for j in JOINT_GROUPS[g][0]] for g in GROUP_NAMES}
+_BASE = len(REST_VECTOR)
+# Each head/hand part's joints as indices into the head-and-hands 4-vector.
+_EXTRA_INDEX = {g: [i - _BASE for i in GROUP_INDEX[g]] for g in EXTRA_GROUPS}
 REST_IMITATED = np.array(list(REST_VECTOR) + [OTHER_JOINTS_AT_REST[j] for j in EXTRA_JOINTS])
 
 
@@ -59,17 +63,26 @@ def enabled_groups(imitate):
     return {g: bool(imitate.get(SWITCH_OF[g], True)) for g in GROUP_NAMES}
 
 
-def _finite_rows(points, rows):
-    return all(math.isfinite(v) for r in rows for v in points[r])
+def _finite_rows(rows, which):
+    isfinite = math.isfinite
+    for r in which:
+        x, y, z = rows[r]
+        if not (isfinite(x) and isfinite(y) and isfinite(z)):
+            return False
+    return True
+
+
+def _arms_in_view_rows(rows):
+    if rows is None:
+        return {g: False for g in ARM_GROUPS}
+    torso = _finite_rows(rows, TORSO_ROWS)
+    return {g: torso and _finite_rows(rows, ARM_ROWS[g]) for g in ARM_GROUPS}
 
 
 def arms_in_view(points):
     """{"left_arm": bool, "right_arm": bool}: the arm's shoulder, elbow and wrist and the
     torso (both shoulders and hips) are finite in `points` ((33, 3), NaN rows missing)."""
-    if points is None:
-        return {g: False for g in ARM_GROUPS}
-    torso = _finite_rows(points, TORSO_ROWS)
-    return {g: torso and _finite_rows(points, ARM_ROWS[g]) for g in ARM_GROUPS}
+    return _arms_in_view_rows(None if points is None else landmark_rows(points))
 
 
 def mediapipe_arms_visible(visibility, min_visibility):
@@ -86,6 +99,8 @@ def hold_hidden_arms(points, in_view):
     (and no hand): the retargeter then holds that arm (core.retargeting: "an arm whose elbow
     coincides with its shoulder holds it"), while the arm in view is solved as usual."""
     out = np.array(points, dtype=float)
+    if all(in_view.get(g, False) for g in ARM_GROUPS):
+        return out
     for g in ARM_GROUPS:
         if not in_view[g]:
             shoulder, elbow, wrist = ARM_ROWS[g]
@@ -116,13 +131,28 @@ class HeadHands:
                 f.reset()
 
     def __call__(self, points, wanted, visibility=None):
-        out = {g: None for g in EXTRA_GROUPS}
         if points is None:
-            return out
-        if self.head is not None and "head" in wanted:
-            out["head"] = self.head(points, visibility)
-        if self.hands is not None and ({"left_hand", "right_hand"} & set(wanted)):
-            both = self.hands(points, visibility) or {}
+            return {g: None for g in EXTRA_GROUPS}
+        return self._parts(self.head, self.hands, (points, visibility), wanted)
+
+    def from_rows(self, rows, wanted, vis=None):
+        """`__call__` on a frame already converted (landmark_rows, visibility_list): the
+        default parts take it as it is; others get it back as arrays."""
+        if rows is None:
+            return {g: None for g in EXTRA_GROUPS}
+        fast = [getattr(f, "from_rows", None) for f in (self.head, self.hands)]
+        if all(f is not None or g is None for f, g in zip(fast, (self.head, self.hands))):
+            return self._parts(*fast, (rows, vis), wanted)
+        args = (np.array(rows, dtype=float), None if vis is None else np.array(vis, float))
+        return self._parts(self.head, self.hands, args, wanted)
+
+    @staticmethod
+    def _parts(head, hands, args, wanted):
+        out = {g: None for g in EXTRA_GROUPS}
+        if head is not None and "head" in wanted:
+            out["head"] = head(*args)
+        if hands is not None and ("left_hand" in wanted or "right_hand" in wanted):
+            both = hands(*args) or {}
             for g in ("left_hand", "right_hand"):
                 if g in wanted:
                     out[g] = both.get(g)
@@ -154,7 +184,10 @@ class ExtraSafety:
 
     def apply(self, vector, t):
         """(command list or None when refused, {joint: wanted} of the clamped joints)."""
-        x = [float(v) for v in vector]
+        if isinstance(vector, np.ndarray):
+            x = vector.astype(float, copy=False).ravel().tolist()
+        else:
+            x = [float(v) for v in vector]
         if len(x) != len(self.joints) or not all(map(math.isfinite, x)):
             return None, {}
         q = self.rule.clamp(dict(zip(self.joints, x)), {})
@@ -181,14 +214,21 @@ retargeter; use `command`)."""
 
 
 def _values(values, n):
-    """`n` finite floats from a seam's answer, or None."""
+    """`n` finite floats (a list) from a seam's answer, or None."""
     if values is None:
         return None
-    try:
-        v = np.asarray(values, dtype=float).ravel()
-    except (TypeError, ValueError):
-        return None
-    return v if v.shape == (n,) and np.all(np.isfinite(v)) else None
+    if isinstance(values, (tuple, list)) and len(values) == n and \
+            all(type(a) is float for a in values):
+        v = list(values)    # the default parts' answer: no numpy round trip
+    else:
+        try:
+            a = np.asarray(values, dtype=float).ravel()
+        except (TypeError, ValueError):
+            return None
+        if a.shape != (n,):
+            return None
+        v = a.tolist()
+    return v if all(map(math.isfinite, v)) else None
 
 
 class ImitationPipeline:
@@ -199,6 +239,7 @@ class ImitationPipeline:
         from .arm_pipeline import ArmPipeline
         self.arms = ArmPipeline(filter_name, rate_hz, filter_params, speed_fraction, retargeter)
         self.enabled = enabled_groups(imitate)
+        self._extra_wanted = [g for g in EXTRA_GROUPS if self.enabled[g]]
         self.head_hands = head_hands if head_hands is not None else default_head_hands()
         self.extra_safety = ExtraSafety(speed_fraction)
         self.group_counts = {g: 0 for g in GROUP_NAMES}
@@ -247,7 +288,8 @@ class ImitationPipeline:
                                              self.arms.filter_params, size=len(EXTRA_JOINTS))
 
     def _reset_held(self):
-        self.held = REST_IMITATED.copy()
+        # A list (plain floats): per-frame updates of single joints cost less than on an array.
+        self.held = REST_IMITATED.tolist()
         self.extra_safety.reset()
 
     # --- one frame ----------------------------------------------------------------------------
@@ -255,68 +297,56 @@ class ImitationPipeline:
         """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s), with
         MediaPipe's visibility (33,) where known (the head and hands use it)."""
         tracked = {g: False for g in GROUP_NAMES}
-        view = arms_in_view(points)
+        rows = None if points is None else landmark_rows(points)
+        view = _arms_in_view_rows(rows)
         want = {g: view[g] and self.enabled[g] for g in ARM_GROUPS}
         arm_step = self.arms.step(hold_hidden_arms(points, want) if any(want.values()) else None,
                                   t)
+        held = self.held
         if arm_step.command is not None:
+            arm_command = arm_step.command.tolist()
             for g in ARM_GROUPS:
                 if want[g]:
-                    self.held[GROUP_INDEX[g]] = arm_step.command[GROUP_INDEX[g]]
+                    for i in GROUP_INDEX[g]:
+                        held[i] = arm_command[i]
                     tracked[g] = True
-        self._extras(points, t, tracked, visibility)
+        self._extras(points, rows, t, tracked, visibility)
         for g, on in tracked.items():
             self.group_counts[g] += on
-        command = self.held.copy() if any(tracked.values()) else None
+        command = np.array(held) if any(tracked.values()) else None
         return ImitationStep(command, tracked, arm_step)
 
-    def _extras(self, points, t, tracked, visibility):
-        wanted = [g for g in EXTRA_GROUPS if self.enabled[g]]
+    def _extras(self, points, rows, t, tracked, visibility):
+        wanted = self._extra_wanted
         if not wanted or points is None:
             return
-        values = self.head_hands(points, wanted, visibility)
-        base = len(REST_VECTOR)
-        x = self.held[base:].copy()
+        seam = self.head_hands
+        if hasattr(seam, "from_rows"):
+            values = seam.from_rows(rows, wanted, visibility_list(visibility))
+        else:
+            values = seam(points, wanted, visibility)
+        base = _BASE
+        x = self.held[base:]
         seen = []
         for g in wanted:
-            idx = [i - base for i in GROUP_INDEX[g]]
+            idx = _EXTRA_INDEX[g]
             v = _values(values.get(g), len(idx))
             if v is not None:   # a part without finite values is not seen: it holds
-                x[idx] = v
+                for i, a in zip(idx, v):
+                    x[i] = a
                 seen.append(g)
         if not seen:
             return
-        filtered = np.asarray(self.extra_filter(x, t), dtype=float)
+        filtered = self.extra_filter(np.array(x), t)
         command, _ = self.extra_safety.apply(filtered, t)
         if command is None:
             return   # non-finite: nothing of it is sent, the parts hold
         for g in seen:
-            idx = GROUP_INDEX[g]
-            self.held[idx] = np.asarray(command)[[i - base for i in idx]]
+            for i in _EXTRA_INDEX[g]:
+                self.held[base + i] = command[i]
             tracked[g] = True
-
-
-class PoseHands:
-    """Both hands' openness from the Pose landmarks (core.hands.HandOpenness, hysteresis
-    included), as the HeadHands seam calls it."""
-
-    def __init__(self):
-        from .hands import HandOpenness
-        self.sides = {"left_hand": HandOpenness("L"), "right_hand": HandOpenness("R")}
-
-    def reset(self):
-        for hand in self.sides.values():
-            hand.reset()
-
-    def __call__(self, points, visibility=None):
-        out = {}
-        for g, hand in self.sides.items():
-            v = hand.update(points, visibility)
-            out[g] = None if v is None else (v,)
-        return out
 
 
 def default_head_hands():
     """The HeadHands seam with core's head angles (core.head) and hand openness (core.hands)."""
-    from .head import head_angles
-    return HeadHands(head=head_angles, hands=PoseHands())
+    return HeadHands(head=PoseHead(), hands=PoseHands())

@@ -1,0 +1,60 @@
+"""The head's and hands' default parts of the imitation pipeline (core.imitation.HeadHands),
+and the one per-frame conversion of MediaPipe's landmarks that they share.
+
+The per-frame parts work on plain floats: a numpy call on a 3-vector costs more than its
+arithmetic (FACTS.md section 6), so a frame's (33, 3) landmarks and (33,) visibility are
+turned into lists once (`landmark_rows`, `visibility_list`) and each part reads its rows there.
+"""
+import numpy as np
+
+from .hands import HandOpenness
+from .head import angles_from_rows, head_angles
+
+
+def landmark_rows(points):
+    """(33, 3) landmarks as a list of [x, y, z] float lists."""
+    if isinstance(points, np.ndarray) and points.dtype == np.float64:
+        return points.tolist()
+    return np.asarray(points, dtype=float).tolist()
+
+
+def visibility_list(visibility):
+    """MediaPipe's visibility (33,) as a list of floats, or None."""
+    if visibility is None:
+        return None
+    return np.asarray(visibility, dtype=float).ravel().tolist()
+
+
+class PoseHead:
+    """Head yaw and pitch from the Pose landmarks (core.head), as the HeadHands seam calls it;
+    `from_rows` on a frame already converted."""
+
+    def __call__(self, points, visibility=None):
+        return head_angles(points, visibility)
+
+    @staticmethod
+    def from_rows(rows, vis=None):
+        return angles_from_rows(rows, vis)
+
+
+class PoseHands:
+    """Both hands' openness from the Pose landmarks (core.hands.HandOpenness, hysteresis
+    included), as the HeadHands seam calls it."""
+
+    def __init__(self):
+        self.sides = {"left_hand": HandOpenness("L"), "right_hand": HandOpenness("R")}
+
+    def reset(self):
+        for hand in self.sides.values():
+            hand.reset()
+
+    def __call__(self, points, visibility=None):
+        return self.from_rows(landmark_rows(points), visibility_list(visibility))
+
+    def from_rows(self, rows, vis=None):
+        """`__call__` on landmark_rows / visibility_list (one conversion for both hands)."""
+        out = {}
+        for g, hand in self.sides.items():
+            v = hand.update_rows(rows, vis)
+            out[g] = None if v is None else (v,)
+        return out
