@@ -281,3 +281,79 @@ def test_imitation_step_agrees_with_the_numpy_formulation(name, world, vis, imit
                 assert isinstance(a.command, np.ndarray) and a.command.shape == (14,)
                 np.testing.assert_allclose(a.command, b.command, atol=TOL, rtol=0)
         assert commanded > 0.5 * len(world)
+
+
+# --- the arm solver's inner loops (arm_ik._solve_forearm, arm_reach._state) -----------------
+
+def ref_solve_forearm(fx, fy, fz, prev_yaw):
+    """arm_ik._solve_forearm as it was: every option through arm_ik._forearm_dir."""
+    from peppertrace.core import arm_ik as ik
+    bend = ik._dot_to_angle(fx)
+    perp = math.hypot(fy, fz)
+    if perp < 1e-12 or (prev_yaw is not None and bend < ik.STRAIGHT_RAD):
+        return ik._solve_forearm(fx, fy, fz, prev_yaw)     # that branch is unchanged
+    yaw = math.atan2(-fz, -fy)
+    bend_max = ik._BEND_MAX_COLLISION if yaw <= ik._COLLISION_YAW else ik._BEND_MAX
+    if ik._EYAW_LO <= yaw <= ik._EYAW_HI and ik._BEND_MIN <= bend <= bend_max:
+        return yaw, bend, 1.0
+    best = None
+    for lo, hi, bmax in ik._FOREARM_REGIONS:
+        if lo <= yaw <= hi:
+            options = ((yaw, min(max(bend, ik._BEND_MIN), bmax)),)
+        else:
+            options = []
+            for y0 in (lo, hi):
+                wy, wz = -math.cos(y0), -math.sin(y0)
+                b = math.atan2(fy * wy + fz * wz, fx)
+                options.append((y0, min(max(b, ik._BEND_MIN), bmax)))
+        for y, b in options:
+            dx, dy, dz = ik._forearm_dir(y, b)
+            d = dx * fx + dy * fy + dz * fz
+            if best is None or d > best[2] + 1e-12:
+                best = (y, b, d)
+            elif prev_yaw is not None and d > best[2] - (1.0 - math.cos(ik.TIE_RAD)) and \
+                    abs(y - prev_yaw) < abs(best[0] - prev_yaw):
+                best = (y, b, d)
+    return best
+
+
+def _real_targets():
+    """Body-frame unit (upper arm, forearm) pairs of both arms of every real recorded frame
+    (the right arm mirrored onto the left, as the solver takes it)."""
+    from peppertrace.bench.reach_reference import body_targets
+    out = []
+    for name in ("moving", "still"):
+        world, _ = _load(name)
+        for pts in world[::3]:
+            t = body_targets(pts)
+            out += [(tuple(t[0]), tuple(t[1])), (tuple(t[2]), tuple(t[3]))]
+    return out
+
+
+def test_forearm_solver_agrees_with_its_reference_on_real_arms():
+    from peppertrace.core import arm_ik as ik
+    rng = np.random.default_rng(5)
+    outside = 0
+    for u, f in _real_targets():
+        for p, r in zip(rng.uniform(ik._PITCH_LO, ik._PITCH_HI, 6),
+                        rng.uniform(ik._ROLL_LO, ik._ROLL_HI, 6)):
+            x, y, z = ik._upper_frame(p, r)
+            fx, fy, fz = (sum(a * b for a, b in zip(axis, f)) for axis in (x, y, z))
+            for prev_yaw in (None, -1.2, 0.4):
+                got, want = ik._solve_forearm(fx, fy, fz, prev_yaw), \
+                    ref_solve_forearm(fx, fy, fz, prev_yaw)
+                outside += want[2] < 1.0
+                assert got == pytest.approx(want, abs=1e-12)
+    assert outside > 100     # the out-of-reach branch ran
+
+
+def test_refinement_state_agrees_with_its_primitives_on_real_arms():
+    from peppertrace.core import arm_ik as ik, arm_reach
+    rng = np.random.default_rng(6)
+    for u, f in _real_targets():
+        for p, r in zip(rng.uniform(ik._PITCH_LO, ik._PITCH_HI, 4),
+                        rng.uniform(ik._ROLL_LO, ik._ROLL_HI, 4)):
+            for prev_yaw in (None, 0.7):
+                got = arm_reach._state(p, r, u, f, prev_yaw)
+                want = arm_reach._state_reference(p, r, u, f, prev_yaw)
+                assert got == pytest.approx(want, abs=1e-12)

@@ -58,6 +58,10 @@ _POLE_PITCHES = [(_PITCH_LO + (_PITCH_HI - _PITCH_LO) * k / 24.0) for k in range
 _FOREARM_REGIONS = ((_COLLISION_YAW + 1e-9, _EYAW_HI, _BEND_MAX), (_EYAW_LO, _COLLISION_YAW, _BEND_MAX_COLLISION))
 
 _acos, _asin, _atan2, _cos, _sin, _sqrt = math.acos, math.asin, math.atan2, math.cos, math.sin, math.sqrt
+# Per region, its two edge yaws with (-cos, -sin) (the half-plane's direction) and (cos, sin).
+_EDGES = tuple((lo, hi, bmax, tuple((y, -_cos(y), -_sin(y), _cos(y), _sin(y)) for y in (lo, hi)))
+               for lo, hi, bmax in _FOREARM_REGIONS)
+_TIE_DOT = 1.0 - _cos(TIE_RAD)
 
 
 def _wrap(a):
@@ -180,26 +184,29 @@ def _solve_forearm(fx, fy, fz, prev_yaw):
     bend_max = _BEND_MAX_COLLISION if yaw <= _COLLISION_YAW else _BEND_MAX
     if _EYAW_LO <= yaw <= _EYAW_HI and _BEND_MIN <= bend <= bend_max:
         return yaw, bend, 1.0
-    best = None
-    for lo, hi, bmax in _FOREARM_REGIONS:
+    # Out of reach (most refinement steps): _forearm_dir inlined, the region edges' sines and
+    # cosines taken once at import (_EDGES), the same arithmetic.
+    options = []
+    for lo, hi, bmax, edges in _EDGES:
         if lo <= yaw <= hi:
             # Inside this region's yaw range: the nearest point keeps the yaw (a meridian).
-            options = ((yaw, min(max(bend, _BEND_MIN), bmax)),)
+            b = min(max(bend, _BEND_MIN), bmax)
+            sb = _sin(b)
+            options.append((yaw, b, _cos(b) * fx + -sb * _cos(yaw) * fy + -sb * _sin(yaw) * fz))
         else:
-            options = []
-            for y0 in (lo, hi):
+            for y0, wy, wz, cy, sy in edges:
                 # The nearest point of the half-plane at yaw y0, clamped to its bend range.
-                wy, wz = -_cos(y0), -_sin(y0)
                 b = _atan2(fy * wy + fz * wz, fx)
-                options.append((y0, min(max(b, _BEND_MIN), bmax)))
-        for y, b in options:
-            dx, dy, dz = _forearm_dir(y, b)
-            d = dx * fx + dy * fy + dz * fz
-            if best is None or d > best[2] + 1e-12:
-                best = (y, b, d)
-            elif prev_yaw is not None and d > best[2] - (1.0 - _cos(TIE_RAD)) and \
-                    abs(y - prev_yaw) < abs(best[0] - prev_yaw):
-                best = (y, b, d)
+                b = min(max(b, _BEND_MIN), bmax)
+                sb = _sin(b)
+                options.append((y0, b, _cos(b) * fx + -sb * cy * fy + -sb * sy * fz))
+    best = None
+    for y, b, d in options:
+        if best is None or d > best[2] + 1e-12:
+            best = (y, b, d)
+        elif prev_yaw is not None and d > best[2] - _TIE_DOT and \
+                abs(y - prev_yaw) < abs(best[0] - prev_yaw):
+            best = (y, b, d)
     return best
 
 

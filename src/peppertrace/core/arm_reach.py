@@ -58,8 +58,8 @@ def _angle_and_gradient(w, wp, wr, t):
             -(wr[0] * t[0] + wr[1] * t[1] + wr[2] * t[2]) / s)
 
 
-def _state(p, r, u, f, prev_yaw):
-    """(upper error, its gradient, forearm error, its gradient, yaw, bend) at shoulder (p, r)."""
+def _state_reference(p, r, u, f, prev_yaw):
+    """`_state` written with the primitives (test/unit/test_fast_parts.py checks they agree)."""
     e, ep, er = _rot_and_derivatives(p, r, _AX / _A, _AY / _A, _AZ / _A)
     a, ap, ar = _angle_and_gradient(e, ep, er, u)
     fr = _ik._upper_frame(p, r)
@@ -73,6 +73,52 @@ def _state(p, r, u, f, prev_yaw):
     w, wp, wr = _rot_and_derivatives(p, r, _C9 * s0 + _S9 * s2, s1, -_S9 * s0 + _C9 * s2)
     b, bp, br = _angle_and_gradient(w, wp, wr, f)
     return a, ap, ar, b, bp, br
+
+
+_EX, _EY, _EZ = _AX / _A, _AY / _A, _AZ / _A
+_acos, _solve_forearm = _ik._dot_to_angle, _ik._solve_forearm
+
+
+def _state(p, r, u, f, prev_yaw):
+    """(upper error, its gradient, forearm error, its gradient, yaw, bend) at shoulder (p, r).
+
+    The refinement's inner loop (most of an out-of-reach frame's cost): `_state_reference`
+    with the primitives inlined and each sine and cosine taken once, the same arithmetic."""
+    cp, sp, cr, sr = _cos(p), _sin(p), _cos(r), _sin(r)
+    u0, u1, u2 = u
+    f0, f1, f2 = f
+    # The elbow direction e = R (_EX, _EY, _EZ) and its derivatives; the angle to u.
+    zx, zy = cr * _EX - sr * _EY, sr * _EX + cr * _EY
+    dx, dy = -sr * _EX - cr * _EY, cr * _EX - sr * _EY
+    d = (cp * zx + sp * _EZ) * u0 + zy * u1 + (-sp * zx + cp * _EZ) * u2
+    a = _acos(d)
+    sa = _sin(a)
+    if sa < 1e-9:
+        ap = ar = 0.0
+    else:
+        ap = -((-sp * zx + cp * _EZ) * u0 + 0.0 * u1 + (-cp * zx - sp * _EZ) * u2) / sa
+        ar = -((cp * dx) * u0 + dy * u1 + (-sp * dx) * u2) / sa
+    # The elbow-yaw frame (arm_ik._upper_frame) and f in it.
+    c00, c01, c02 = cp * cr, sr, -sp * cr
+    c10, c11, c12 = -cp * sr, cr, sp * sr
+    x0, x1, x2 = _C9 * c00 - _S9 * sp, _C9 * c01, _C9 * c02 - _S9 * cp
+    z0, z1, z2 = _S9 * c00 + _C9 * sp, _S9 * c01, _S9 * c02 + _C9 * cp
+    fx = x0 * f0 + x1 * f1 + x2 * f2
+    fy = c10 * f0 + c11 * f1 + c12 * f2
+    fz = z0 * f0 + z1 * f1 + z2 * f2
+    yaw, bend, _ = _solve_forearm(fx, fy, fz, prev_yaw)
+    sb = _sin(bend)
+    s0, s1, s2 = _cos(bend), -sb * _cos(yaw), -sb * _sin(yaw)
+    vx, vy, vz = _C9 * s0 + _S9 * s2, s1, -_S9 * s0 + _C9 * s2
+    zx, zy = cr * vx - sr * vy, sr * vx + cr * vy
+    dx, dy = -sr * vx - cr * vy, cr * vx - sr * vy
+    d = (cp * zx + sp * vz) * f0 + zy * f1 + (-sp * zx + cp * vz) * f2
+    b = _acos(d)
+    sb = _sin(b)
+    if sb < 1e-9:
+        return a, ap, ar, b, 0.0, 0.0
+    return (a, ap, ar, b, -((-sp * zx + cp * vz) * f0 + 0.0 * f1 + (-cp * zx - sp * vz) * f2) / sb,
+            -((cp * dx) * f0 + dy * f1 + (-sp * dx) * f2) / sb)
 
 
 def _clamp(v, lo, hi):
