@@ -11,6 +11,7 @@ The safety stage starts from the robot's measured pose when a demonstration star
 so even the first command after START_DEMONSTRATE moves no faster than allowed from where the
 arms really are; what is sent is then timed by the one command rule (core.command_timing).
 """
+import math
 from collections import namedtuple
 
 import numpy as np
@@ -115,7 +116,7 @@ class ArmPipeline:
             self.counts["refused"] += 1
             return StepResult(angles, filtered, None, report)
         command = np.asarray(command, dtype=float)
-        if not np.all(np.isfinite(command)):
+        if not all(map(math.isfinite, command.ravel().tolist())):
             # The safety stage's job, but nothing non-finite may ever reach a robot topic.
             self.counts["refused"] += 1
             return StepResult(angles, filtered, None, report)

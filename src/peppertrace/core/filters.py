@@ -19,6 +19,7 @@ import numpy as np
 from scipy import signal
 
 LOG = logging.getLogger(__name__)
+_isfinite = math.isfinite
 N_JOINTS = 10
 
 
@@ -69,8 +70,9 @@ class Filter:
         x = np.array(vector, dtype=float)
         if x.shape != (self.size,):
             raise ValueError(f"filter input has shape {x.shape}: expected ({self.size},)")
-        bad = ~np.isfinite(x)
-        if bad.any():
+        # A list test: for one short vector it costs a third of np.isfinite(x).any().
+        if not all(map(_isfinite, x.tolist())):
+            bad = ~np.isfinite(x)
             # Never into the state. Joints with an output so far hold it; without one the
             # input goes back as it is, for the safety stage to refuse.
             if self.last is not None:
@@ -356,6 +358,6 @@ class SwitchableFilter:
 
     def __call__(self, vector, t):
         y = self.filter(vector, t)
-        if np.all(np.isfinite(y)):
+        if all(map(_isfinite, np.ravel(y).tolist())):
             self.last = y
         return y
