@@ -357,3 +357,16 @@ def test_refinement_state_agrees_with_its_primitives_on_real_arms():
                 got = arm_reach._state(p, r, u, f, prev_yaw)
                 want = arm_reach._state_reference(p, r, u, f, prev_yaw)
                 assert got == pytest.approx(want, abs=1e-12)
+
+
+def test_head_and_hands_safety_clamps_as_the_command_rule_does():
+    from peppertrace.core.imitation import ExtraSafety
+    rng = np.random.default_rng(8)
+    fast, rule = ExtraSafety(0.5), ExtraSafety(0.5)
+    rule._fast = False                      # the CommandRule.clamp path
+    assert fast._fast
+    x = rng.uniform([-2.5, -1.0, -0.3, -0.3], [2.5, 0.8, 1.3, 1.3], (3000, 4))
+    x[::9, 0] = rng.uniform(-1.7, -1.5, len(x[::9]))   # past the table's last row
+    for k, v in enumerate(x):
+        a, b = fast.apply(v, k / FPS), rule.apply(v, k / FPS)
+        assert a == b

@@ -20,6 +20,7 @@ import numpy as np
 
 from .landmarks import (L_ELBOW, L_HIP, L_INDEX, L_PINKY, L_SHOULDER, L_WRIST, R_ELBOW, R_HIP,
                         R_INDEX, R_PINKY, R_SHOULDER, R_WRIST)
+from .head_limits import clamp_pitch
 from .pose_parts import PoseHands, PoseHead, landmark_rows, visibility_list
 from .pepper import (HEAD_JOINTS, HAND_JOINTS, IMITATED_JOINTS, JOINT_GROUPS,
                      OTHER_JOINTS_AT_REST, REST_VECTOR, joint_limits, max_velocity)
@@ -173,6 +174,11 @@ class ExtraSafety:
         self.rule = CommandRule(speed_fraction, joints=self.joints, limits=limits,
                                 max_velocity=speeds, allow_unseeded=True)
         self.max_step_speed = [speeds[j] * float(speed_fraction) for j in self.joints]
+        # The rule's clamp for the head and hands, on a list (its dicts cost more than the
+        # arithmetic per frame): each joint into its limits, then the pitch into the range
+        # its yaw allows. Other joint sets go through the rule itself.
+        self._fast = self.joints == EXTRA_JOINTS and not self.rule.pairs
+        self._limits = [self.rule.limits[j] for j in self.joints]
         self.reset()
 
     def reset(self, last=None, first_dt=None):
@@ -190,8 +196,12 @@ class ExtraSafety:
             x = [float(v) for v in vector]
         if len(x) != len(self.joints) or not all(map(math.isfinite, x)):
             return None, {}
-        q = self.rule.clamp(dict(zip(self.joints, x)), {})
-        c = [q[j] for j in self.joints]
+        if self._fast:
+            c = [min(max(v, lo), hi) for v, (lo, hi) in zip(x, self._limits)]
+            c[1] = clamp_pitch(c[0], c[1])
+        else:
+            q = self.rule.clamp(dict(zip(self.joints, x)), {})
+            c = [q[j] for j in self.joints]
         clamped = {j: a for j, a, b in zip(self.joints, x, c) if a != b}
         dt = None
         if self.last is not None:
