@@ -370,3 +370,22 @@ def test_head_and_hands_safety_clamps_as_the_command_rule_does():
     for k, v in enumerate(x):
         a, b = fast.apply(v, k / FPS), rule.apply(v, k / FPS)
         assert a == b
+
+
+def test_arm_safety_clamps_as_the_command_rule_does():
+    from peppertrace.core.pepper import ARM_JOINTS, COLLISION_ELBOW_ROLL, COLLISION_ELBOW_YAW
+    from peppertrace.core.safety import SafetyStage
+    rng = np.random.default_rng(9)
+    stage = SafetyStage(0.5)
+    x = rng.uniform(-2.6, 2.6, (5000, 10))
+    x[::3, 2] = -COLLISION_ELBOW_YAW - rng.uniform(0, 0.5, len(x[::3]))   # into the zone
+    x[::4, 7] = COLLISION_ELBOW_YAW + rng.uniform(0, 0.5, len(x[::4]))
+    x[::5, [2, 7]] = [-COLLISION_ELBOW_YAW, COLLISION_ELBOW_YAW]         # on its edge
+    collided = 0
+    for v in x.tolist():
+        q = stage.rule.clamp(dict(zip(ARM_JOINTS, v)), {})
+        want = [q[j] for j in ARM_JOINTS]
+        got = stage._clamp(v)
+        collided += got[3] == -COLLISION_ELBOW_ROLL or got[8] == COLLISION_ELBOW_ROLL
+        assert got == want
+    assert collided > 100     # the collision limit's branch ran

@@ -67,6 +67,7 @@ class SafetyStage:
         vmax = MAX_VELOCITY_VECTOR if max_velocity is None else np.asarray(max_velocity, float)
         self.max_step_speed = vmax * self.speed_fraction
         self._max_step_speed = self.max_step_speed.tolist()
+        self._limits = [self.rule.limits[j] for j in ARM_JOINTS]
         self.last_list = None
         self.last = None
         self.last_t = None
@@ -104,8 +105,7 @@ class SafetyStage:
             x = []
         if len(x) != 10 or not all(map(_isfinite, x)):
             return self._refuse(x, report)
-        clamped = self.rule.clamp(dict(zip(ARM_JOINTS, x)), {})
-        c = [clamped[j] for j in ARM_JOINTS]
+        c = self._clamp(x)
         report.clamped = [j for j, a, b in zip(ARM_JOINTS, x, c) if a != b]
         dt = None
         if self.last is not None and self.last_t is not None:
@@ -129,6 +129,16 @@ class SafetyStage:
         self.counters["clamped"] += bool(report.clamped)
         self.counters["speed_limited"] += bool(report.speed_limited)
         return self.last.copy(), report
+
+    def _clamp(self, x):
+        """The command rule's clamp (CommandRule.clamp: limits, then the elbow collision limit,
+        the roll giving way) on the ten angles as a list: its dicts cost more per frame."""
+        c = [min(max(v, lo), hi) for v, (lo, hi) in zip(x, self._limits)]
+        if -c[2] >= COLLISION_ELBOW_YAW and -c[3] > COLLISION_ELBOW_ROLL:
+            c[3] = -COLLISION_ELBOW_ROLL
+        if c[7] >= COLLISION_ELBOW_YAW and c[8] > COLLISION_ELBOW_ROLL:
+            c[8] = COLLISION_ELBOW_ROLL
+        return c
 
     def _refuse(self, x, report):
         report.refused = True
