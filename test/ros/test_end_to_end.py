@@ -232,13 +232,15 @@ def test_quick_demo_writes_a_complete_report(tmp_path, robot):
     quality = json.loads((out / "quality.json").read_text())
     assert summary["quality"]["duration_s"] == quality["duration_s"] > 0
     assert 0 < quality["tracked_share"] <= 1
-    # Starting and stopping may cut between the two arms' messages of one command.
+    # The live commands carry stamp 0 (pepper_dcm: start now), so the report groups the parts'
+    # messages (arms, head, hands) by time: each bag's messages are distinct commands, and
+    # starting and stopping can cut only the first and the last command between its parts.
     counts = []
     for b in summary["recording_bags"]:
-        if "Arm_controller_command" in b:
+        if "_controller_command" in b:
             with rosbag.Bag(str(out / b)) as bag:
                 counts.append(bag.get_message_count())
-    assert len(counts) == 2 and min(counts) <= quality["commands"] <= max(counts)
+    assert len(counts) >= 2 and max(counts) <= quality["commands"] <= max(counts) + 2, counts
     bags = [out / b for b in summary["recording_bags"]]
     assert bags and all(b.is_file() and b.suffix == ".bag" for b in bags)
     assert (out / "logs").is_dir() and (out / "run.bag").is_file()
