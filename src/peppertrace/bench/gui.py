@@ -1,11 +1,16 @@
 """GUI benchmark: redraw rate and CPU use of the GUI process with joint traffic flowing.
 
-A private roscore, a publisher process (30 Hz commanded angles, 50 Hz joint states, the
-skeletal feed at 15 fps: peppertrace.bench.gui_feed) and the GUI in its own process
-(offscreen Qt) at 30 redraws/s: ten plots of 10 s, the stick figure and the feed, measured by
-the GUI process itself over `duration_s` after a warm-up: CPU time of all its threads / wall
-time, with the machine's load beside it (CPU time hardly depends on it).
-`python -m peppertrace.bench.gui [--duration 20]` prints the rows.
+A private roscore, a publisher process (peppertrace.bench.gui_feed: 30 Hz commanded arm
+angles and head/hand controller commands, 50 Hz joint states, the skeletal feed at 15 fps) and
+the real MainWindow in its own process (offscreen Qt, fed through its RosBridge's subscribers
+as in `make demo`) at 30 redraws/s with 10-s windows, the stick figure and the feed. Two rows:
+- the window as it is: the ten arm plots and the four head/hand plots, commanded and
+  measured curves for every joint;
+- the ten arm plots the issue names: the head/hand plots hidden and not commanded.
+Measured by the GUI process itself over `duration_s` after a warm-up: CPU time of all its
+threads / wall time, with the machine's load beside it (CPU time hardly depends on it).
+`python -m peppertrace.bench.gui [--duration 20] [--profile FILE]` prints the rows
+(--profile: a cProfile of the whole window's Qt thread, for `python -m pstats FILE`).
 """
 import argparse
 import json
@@ -38,13 +43,14 @@ def _wait_master(env, proc, timeout=30):
     raise RuntimeError("roscore did not start for the GUI benchmark")
 
 
-def bench_gui(duration_s=20.0):
-    """Rows (name, value, unit, target): redraws per second and CPU % of one core, with the
-    GUI's ten arm plots and with fourteen (head and hands too, see _fourteen_plots)."""
-    return _bench(duration_s, 10) + _bench(duration_s, 14)[1:3]
+def bench_gui(duration_s=20.0, profile=None):
+    """Rows (name, value, unit, target): redraws per second and CPU % of one core, for the
+    whole window (14 plots) and with the ten arm plots only."""
+    return (_bench(duration_s, "window", profile)
+            + _bench(duration_s, "arms")[1:3])
 
 
-def _bench(duration_s, plots):
+def _bench(duration_s, layout, profile=None):
     with tempfile.TemporaryDirectory(prefix="peppertrace-bench-gui-") as tmp:
         port = _free_port()
         env = dict(os.environ)
@@ -64,14 +70,15 @@ def _bench(duration_s, plots):
             _wait_master(env, core)
             feed = subprocess.Popen(
                 [sys.executable, "-m", "peppertrace.bench.gui_feed", "--duration",
-                 str(duration_s + WARMUP_S + 15)] + (["--imitated"] if plots > 10 else []),
+                 str(duration_s + WARMUP_S + 15)] + (["--arms-only"] if layout == "arms" else []),
                 env=env, stdout=subprocess.DEVNULL,
                 stderr=subprocess.DEVNULL)
             procs.append(feed)
             out = Path(tmp) / "gui.json"
             gui = subprocess.run(
                 [sys.executable, "-m", "peppertrace.bench.gui", "--child", "--duration",
-                 str(duration_s), "--out", str(out), "--plots", str(plots)], env=env,
+                 str(duration_s), "--out", str(out), "--layout", layout]
+                + (["--profile", str(profile)] if profile else []), env=env,
                 capture_output=True,
                 text=True, timeout=duration_s + WARMUP_S + 60)
             if gui.returncode != 0 or not out.exists():
@@ -97,23 +104,8 @@ def _bench(duration_s, plots):
     ]
 
 
-def _fourteen_plots():
-    """The window with a plot for each imitated joint (arms, head, hands), as the GUI will
-    have once it shows head and hands: its buffers and plots take IMITATED_JOINTS."""
-    import functools
-    from peppertrace.core.pepper import IMITATED_JOINTS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
-    from peppertrace.gui import bridge, panels, ros_bridge
-    from peppertrace.gui.plots import JointPlots
-    bridge.ARM_JOINTS = ros_bridge.ARM_JOINTS = IMITATED_JOINTS
-    panels.JointPlots = functools.partial(
-        JointPlots, joints=IMITATED_JOINTS,
-        columns=(LEFT_ARM_JOINTS + ("HeadYaw", "LHand"), RIGHT_ARM_JOINTS + ("HeadPitch", "RHand")))
-
-
-def _child(duration_s, out, plots=10):
+def _child(duration_s, out, layout="window", profile=None):
     """Inside the GUI process: show the window, warm up, then measure."""
-    if plots == 14:
-        _fourteen_plots()
     import rospy
     from PyQt5.QtCore import QTimer
     from PyQt5.QtWidgets import QApplication
@@ -124,15 +116,25 @@ def _child(duration_s, out, plots=10):
     rospy.init_node("gui_bench", anonymous=True, disable_signals=True)
     app = QApplication(sys.argv[:1])
     window = create_window(load_gui_config(None))
+    if layout == "arms":
+        window.part_plots.hide()
     window.show()
     marks = {}
+    profiler = None
+    if profile:
+        import cProfile
+        profiler = cProfile.Profile()
 
     def mark(name):
         b = window.bridge
         marks[name] = (time.monotonic(), time.process_time(), window.redraw_count,
                        b.commanded.version, b.measured.version, window.feed.frames_shown,
-                       window.plots.curves_drawn)
+                       window.plots.curves_drawn + window.part_plots.curves_drawn)
+        if profiler is not None:
+            profiler.enable() if name == "start" else profiler.disable()
         if name == "end":
+            marks["plots"] = sum(len(p.plots) for p in (window.plots, window.part_plots)
+                                 if p.isVisible())
             app.quit()
     QTimer.singleShot(int(WARMUP_S * 1000), lambda: mark("start"))
     QTimer.singleShot(int((WARMUP_S + duration_s) * 1000), lambda: mark("end"))
@@ -141,12 +143,15 @@ def _child(duration_s, out, plots=10):
     window.close()
     window.deleteLater()  # widgets go before the QApplication, or exit may crash
     app.processEvents()
+    if profiler is not None:
+        profiler.dump_stats(profile)
     (t0, c0, r0, a0, s0, f0, d0), (t1, c1, r1, a1, s1, f1, d1) = marks["start"], marks["end"]
     wall = t1 - t0
     Path(out).write_text(json.dumps({
         "wall_s": wall, "redraw_hz": (r1 - r0) / wall, "cpu_percent": 100 * (c1 - c0) / wall,
         "angles_hz": (a1 - a0) / wall, "states_hz": (s1 - s0) / wall,
-        "feed_hz": (f1 - f0) / wall, "plots": len(window.plots.plots),
+        "feed_hz": (f1 - f0) / wall,
+        "plots": marks["plots"],
         "curves_per_redraw": (d1 - d0) / max(1, r1 - r0),
         "load": round(os.getloadavg()[0], 2)}))
     rospy.signal_shutdown("benchmark done")
@@ -158,12 +163,13 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=20.0)
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--out", help=argparse.SUPPRESS)
-    parser.add_argument("--plots", type=int, choices=(10, 14), default=10,
+    parser.add_argument("--layout", choices=("window", "arms"), default="window",
                         help=argparse.SUPPRESS)
+    parser.add_argument("--profile", help="write a cProfile of the whole window to this file")
     args = parser.parse_args(argv)
     if args.child:
-        return _child(args.duration, args.out, args.plots)
-    for row in bench_gui(args.duration):
+        return _child(args.duration, args.out, args.layout, args.profile)
+    for row in bench_gui(args.duration, args.profile and os.path.abspath(args.profile)):
         print(*row, sep="\t")
     return 0
 

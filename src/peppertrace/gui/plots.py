@@ -48,6 +48,29 @@ POINTS_PER_PIXEL = 0.5
 MIN_POINTS = 50  # however narrow a plot, it gets this many points
 
 
+class WindowCurve(pg.PlotCurveItem):
+    """A PlotCurveItem whose bounds are its plot's fixed view (window and padded limits).
+
+    pyqtgraph recomputes a curve's bounding rectangle after every setData from the data
+    (nanmin/nanmax over both axes, plus the pen's padding in pixels), twice per paint: with
+    28 curves at 30 redraws/s that was a third of the GUI's time (bench_gui --profile). The
+    view never moves and clips its children to itself, so the view's rectangle bounds
+    whatever the curve draws.
+    """
+
+    def __init__(self, bounds, **kwargs):
+        super().__init__(**kwargs)
+        self._bounds = QRectF(bounds)
+        self.empty = True
+
+    def boundingRect(self):
+        return self._bounds
+
+    def dataBounds(self, ax, frac=1.0, orthoRange=None):
+        r = self._bounds
+        return (r.left(), r.right()) if ax == 0 else (r.top(), r.bottom())
+
+
 def default_columns(joints):
     """The first half of `joints` in the first column, the rest in the second (ARM_JOINTS:
     the left arm, then the right)."""
@@ -103,13 +126,15 @@ class JointPlots(pg.GraphicsLayoutWidget):
             plot.setYRange(lo - _PAD, hi + _PAD, padding=0)
             plot.setXRange(-self.window_s, 0, padding=0)
             plot.getViewBox().disableAutoRange()
-            cmd = pg.PlotCurveItem(pen=COMMANDED_PEN)
-            meas = pg.PlotCurveItem(pen=MEASURED_PEN)
+            # One pixel's worth beyond the view on each side: what the view clips anyway.
+            bounds = QRectF(-self.window_s - 1.0, lo - _PAD - 1.0, self.window_s + 2.0,
+                            hi - lo + 2 * _PAD + 2.0)
+            cmd = WindowCurve(bounds, pen=COMMANDED_PEN)
+            meas = WindowCurve(bounds, pen=MEASURED_PEN)
             for curve in (cmd, meas):
                 # pyqtgraph 0.13.1 draws thick lines as segments and fails on an all-NaN
                 # curve (drawLines() with no arguments): draw paths instead.
                 curve.setSegmentedLineMode("off")
-                curve.empty = True
                 plot.addItem(curve)
             if i == 0:
                 legend = plot.addLegend(offset=(4, 2), labelTextSize="7pt",
