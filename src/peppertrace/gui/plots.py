@@ -8,11 +8,12 @@ and hands: ``JointPlots(10, 0.05, joints=IMITATED_JOINTS, columns=(LEFT_ARM_JOIN
 the buffers' snapshots, whose columns are in `joints` order.
 
 Drawing at 30 redraws/s on a shared 2-core machine (bench_gui, target 25% of a core):
-- curves are PlotCurveItems (PlotDataItem's bookkeeping costs as much as the drawing), fed
-  at most one point per two pixels of the plot's width (a 10 s window at 50 Hz is 500
-  samples for some 400 pixels), the newest sample always kept;
-- the finite check is done once per snapshot, so a curve without gaps skips pyqtgraph's own
-  (skipFiniteCheck); a curve with nothing to show in the window is cleared once and then
+- curves are WindowCurves (PlotCurveItems with fixed bounds, drawn as polylines: pyqtgraph's
+  bookkeeping cost more than the drawing), fed at most one point per two pixels of the
+  plot's width (a 10 s window at 50 Hz is 500 samples for some 400 pixels), the newest
+  sample always kept;
+- the finite check is done once per snapshot, so a curve without gaps is drawn as one
+  polyline unchecked; a curve with nothing to show in the window is cleared once and then
   left alone, so joints nobody sends cost nothing;
 - the x axis is fixed (seconds before now), so axes are never re-laid out, and they, the
   titles and the legend repaint from pixmaps (DeviceCoordinateCache); the limit bands are
@@ -49,18 +50,20 @@ MIN_POINTS = 50  # however narrow a plot, it gets this many points
 
 
 class WindowCurve(pg.PlotCurveItem):
-    """A PlotCurveItem whose bounds are its plot's fixed view (window and padded limits).
+    """A one-pixel line through its points, bounded by its plot's fixed view, drawn lean.
 
-    pyqtgraph recomputes a curve's bounding rectangle after every setData from the data
-    (nanmin/nanmax over both axes, plus the pen's padding in pixels), twice per paint: with
-    28 curves at 30 redraws/s that was a third of the GUI's time (bench_gui --profile). The
-    view never moves and clips its children to itself, so the view's rectangle bounds
-    whatever the curve draws.
+    PlotCurveItem's own setData and paint cost more than the drawing at 28 curves x 30
+    redraws/s (bench_gui --profile): after every setData it recomputes the bounds from the
+    data (nanmin/nanmax, pen padding in pixels, twice per paint), copies and checks the
+    arrays, and builds a QPainterPath. The view never moves and clips its children to itself,
+    so its rectangle bounds whatever the curve draws; the points go into QPolygonFs (one per
+    run of finite samples: a gap stays a gap) drawn as polylines. The legend reads `opts`.
     """
 
-    def __init__(self, bounds, **kwargs):
-        super().__init__(**kwargs)
+    def __init__(self, bounds, pen):
+        super().__init__(pen=pen)
         self._bounds = QRectF(bounds)
+        self._lines = None   # the QPolygonFs of the current data, built at the first paint
         self.empty = True
 
     def boundingRect(self):
@@ -69,6 +72,42 @@ class WindowCurve(pg.PlotCurveItem):
     def dataBounds(self, ax, frac=1.0, orthoRange=None):
         r = self._bounds
         return (r.left(), r.right()) if ax == 0 else (r.top(), r.bottom())
+
+    def setData(self, x=(), y=(), finite=None, **opts):
+        """Points (x, y); `finite`: whether every y is finite (None: find out). `opts`: only
+        PlotCurveItem's constructor passes them (the pen)."""
+        if "pen" in opts:
+            self.opts["pen"] = pg.mkPen(opts["pen"])
+        self.xData = np.asarray(x, dtype=float)
+        self.yData = np.asarray(y, dtype=float)
+        self._finite = finite
+        self._lines = None
+        self.update()
+
+    def getData(self):
+        if self.xData is None:
+            return np.zeros(0), np.zeros(0)
+        return self.xData, self.yData
+
+    def _polylines(self):
+        x, y = self.xData, self.yData
+        if x is None or len(x) < 2:
+            return []
+        if self._finite or (self._finite is None and np.isfinite(y).all()):
+            return [pg.functions.arrayToQPolygonF(x, y)]
+        ok = np.isfinite(y)
+        edges = np.flatnonzero(np.diff(np.r_[False, ok, False].astype(np.int8)))
+        return [pg.functions.arrayToQPolygonF(x[a:b], y[a:b])
+                for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+
+    def paint(self, p, *args):
+        if self._lines is None:
+            self._lines = self._polylines()
+        if not self._lines:
+            return
+        p.setPen(self.opts["pen"])
+        for line in self._lines:
+            p.drawPolyline(line)
 
 
 def default_columns(joints):
@@ -132,9 +171,6 @@ class JointPlots(pg.GraphicsLayoutWidget):
             cmd = WindowCurve(bounds, pen=COMMANDED_PEN)
             meas = WindowCurve(bounds, pen=MEASURED_PEN)
             for curve in (cmd, meas):
-                # pyqtgraph 0.13.1 draws thick lines as segments and fails on an all-NaN
-                # curve (drawLines() with no arguments): draw paths instead.
-                curve.setSegmentedLineMode("off")
                 plot.addItem(curve)
             if i == 0:
                 legend = plot.addLegend(offset=(4, 2), labelTextSize="7pt",
@@ -205,10 +241,7 @@ class JointPlots(pg.GraphicsLayoutWidget):
                     curve.empty = True
                     self.curves_drawn += 1
                 continue
-            if full[i]:
-                curve.setData(x, v[:, i], connect="all", skipFiniteCheck=True)
-            else:
-                curve.setData(x, v[:, i], connect="finite", skipFiniteCheck=False)
+            curve.setData(x, v[:, i], finite=bool(full[i]))
             curve.empty = False
             self.curves_drawn += 1
 

@@ -1,6 +1,7 @@
 """Small widgets: status light, coloured log box, camera feed view."""
 import html
 
+import cv2
 import numpy as np
 from PyQt5.QtCore import QRectF, QSize, Qt
 from PyQt5.QtGui import QColor, QImage, QPainter, QTextCursor
@@ -83,6 +84,24 @@ class LogView(QPlainTextEdit):
         return it.fragment().charFormat().foreground().color().name()
 
 
+def scale_to_fit(bgr, width, height):
+    """`bgr` (h, w, 3) scaled into width x height, aspect ratio kept, as a QImage.
+
+    Qt's smooth QImage.scaled converts the BGR frame to 32 bits first and then filters it:
+    2-3 ms a frame, some 4% of a core at 15 fps (bench_gui --profile). Every k-th pixel, then
+    OpenCV's bilinear resize (a 2x2 average at most, so no more than halving is left to it),
+    costs a tenth of that and looks the same at a feed's size.
+    """
+    h, w = bgr.shape[:2]
+    scale = min(width / w, height / h)
+    tw, th = max(1, int(round(w * scale))), max(1, int(round(h * scale)))
+    step = max(1, int(np.ceil(w / tw / 2.0)))
+    small = cv2.resize(bgr[::step, ::step], (tw, th), interpolation=cv2.INTER_LINEAR)
+    image = QImage(small.data, tw, th, small.strides[0], QImage.Format_BGR888)
+    image.pixels = small  # the QImage reads these: keep them as long as it lives
+    return image
+
+
 class FeedView(QWidget):
     """Shows the newest skeletal-model frame scaled into the widget, aspect ratio kept."""
 
@@ -110,8 +129,7 @@ class FeedView(QWidget):
 
     def _scaled_image(self):
         if self._scaled is None or self._scaled_for != self.size():
-            self._scaled = self.image.scaled(self.size(), Qt.KeepAspectRatio,
-                                             Qt.SmoothTransformation)
+            self._scaled = scale_to_fit(self._pixels, self.width(), self.height())
             self._scaled_for = self.size()
         return self._scaled
 
