@@ -88,15 +88,17 @@ def scale_to_fit(bgr, width, height):
     """`bgr` (h, w, 3) scaled into width x height, aspect ratio kept, as a QImage.
 
     Qt's smooth QImage.scaled converts the BGR frame to 32 bits first and then filters it:
-    2-3 ms a frame, some 4% of a core at 15 fps (bench_gui --profile). Every k-th pixel, then
-    OpenCV's bilinear resize (a 2x2 average at most, so no more than halving is left to it),
-    costs a tenth of that and looks the same at a feed's size.
+    2-3 ms a frame, some 4% of a core at 15 fps (bench_gui --profile). OpenCV's box average
+    over k x k pixels (its fast integer-factor path: no aliasing), then its bilinear resize
+    (a 2x2 average at most, so no more than halving is left to it), costs a fraction of that.
     """
     h, w = bgr.shape[:2]
     scale = min(width / w, height / h)
     tw, th = max(1, int(round(w * scale))), max(1, int(round(h * scale)))
     step = max(1, int(np.ceil(w / tw / 2.0)))
-    small = cv2.resize(bgr[::step, ::step], (tw, th), interpolation=cv2.INTER_LINEAR)
+    if step > 1:
+        bgr = cv2.resize(bgr, (w // step, h // step), interpolation=cv2.INTER_AREA)
+    small = cv2.resize(bgr, (tw, th), interpolation=cv2.INTER_LINEAR)
     image = QImage(small.data, tw, th, small.strides[0], QImage.Format_BGR888)
     image.pixels = small  # the QImage reads these: keep them as long as it lives
     return image
