@@ -98,6 +98,8 @@ def _bench(duration_s, layout, profile=None):
         (f"gui_cpu ({r['plots']} plots of 10 s, stick figure, feed; load {r['load']})",
          round(r["cpu_percent"], 1), "% of one core", "<= 25"),
         ("gui_feed_frames_shown", round(r["feed_hz"], 1), "frames/s", ">= 14"),
+        ("gui_cpu_qt_thread (drawing; the rest is rospy's threads)",
+         round(r["qt_percent"], 1), "% of one core", None),
         ("gui_curves_drawn_per_redraw", round(r["curves_per_redraw"], 1), "curves", None),
         ("gui_angles_received", round(r["angles_hz"], 1), "msgs/s", None),
         ("gui_joint_states_received", round(r["states_hz"], 1), "msgs/s", None),
@@ -127,6 +129,7 @@ def _child(duration_s, out, layout="window", profile=None):
 
     def mark(name):
         b = window.bridge
+        marks[name + "_qt"] = time.thread_time()
         marks[name] = (time.monotonic(), time.process_time(), window.redraw_count,
                        b.commanded.version, b.measured.version, window.feed.frames_shown,
                        window.plots.curves_drawn + window.part_plots.curves_drawn)
@@ -149,6 +152,7 @@ def _child(duration_s, out, layout="window", profile=None):
     wall = t1 - t0
     Path(out).write_text(json.dumps({
         "wall_s": wall, "redraw_hz": (r1 - r0) / wall, "cpu_percent": 100 * (c1 - c0) / wall,
+        "qt_percent": 100 * (marks["end_qt"] - marks["start_qt"]) / wall,
         "angles_hz": (a1 - a0) / wall, "states_hz": (s1 - s0) / wall,
         "feed_hz": (f1 - f0) / wall,
         "plots": marks["plots"],

@@ -1,7 +1,7 @@
 """Sample traffic for the GUI: a waving gesture as commanded and measured angles.
 
 `python -m peppertrace.bench.gui_feed --duration 20` publishes /peppertrace/joint_angles at
-30 Hz, the head's and hands' controller commands (JointTrajectory, as the skeletal model sends
+30 Hz (every imitated joint), the head's and hands' controller commands (JointTrajectory, as the skeletal model sends
 them) at the same rate, /joint_states at 50 Hz (every joint, a 0.15 s lag behind the commands,
 like a real robot) and the skeletal model's feed at 15 fps (360x640 bgr8, the demo's portrait
 frames: a moving test pattern), for the GUI benchmark. The left elbow straightens to its limit
@@ -18,6 +18,7 @@ from peppertrace.core.synthetic import gesture
 from peppertrace.core import topics
 
 PARTS = ("head", "left_hand", "right_hand")
+PART_JOINTS = tuple(j for p in PARTS for j in JOINT_GROUPS[p][0])
 
 
 def part_angles(t):
@@ -80,8 +81,11 @@ def main(argv=None):
             break
         if now >= next_cmd:
             next_cmd += 1.0 / args.angles_hz
-            cmd_pub.publish(JointState(name=list(ARM_JOINTS), position=gesture(t).tolist()))
             parts = part_angles(t)
+            # The skeletal model's angles message carries every imitated joint.
+            names = ARM_JOINTS + (() if args.arms_only else PART_JOINTS)
+            cmd_pub.publish(JointState(name=list(names), position=gesture(t).tolist()
+                                       + [parts[j] for j in names[len(ARM_JOINTS):]]))
             for joints, pub in part_pubs:
                 point = JointTrajectoryPoint(positions=[parts[j] for j in joints],
                                              time_from_start=rospy.Duration(0.1))

@@ -165,9 +165,9 @@ class JointPlots(pg.GraphicsLayoutWidget):
             plot.setYRange(lo - _PAD, hi + _PAD, padding=0)
             plot.setXRange(-self.window_s, 0, padding=0)
             plot.getViewBox().disableAutoRange()
-            # One pixel's worth beyond the view on each side: what the view clips anyway.
-            bounds = QRectF(-self.window_s - 1.0, lo - _PAD - 1.0, self.window_s + 2.0,
-                            hi - lo + 2 * _PAD + 2.0)
+            # Exactly the view (it clips its children to itself): anything wider would add the
+            # axes and the neighbouring plots to the area repainted at every redraw.
+            bounds = QRectF(-self.window_s, lo - _PAD, self.window_s, hi - lo + 2 * _PAD)
             cmd = WindowCurve(bounds, pen=COMMANDED_PEN)
             meas = WindowCurve(bounds, pen=MEASURED_PEN)
             for curve in (cmd, meas):
