@@ -17,14 +17,16 @@ Drawing at 30 redraws/s on a shared 2-core machine (bench_gui, target 25% of a c
   left alone, so joints nobody sends cost nothing;
 - the x axis is fixed (seconds before now), so axes are never re-laid out, and they, the
   titles and the legend repaint from pixmaps (DeviceCoordinateCache); the limit bands are
-  plain rectangles, one-pixel cosmetic pens, opaque colours.
+  plain rectangles, one-pixel cosmetic pens, opaque colours;
+- the view is opaque (the scene paints all of it), and Qt neither saves the painter around
+  each item nor pads dirty rectangles for antialiasing (off): the same pixels, less work.
 """
 import os
 
 import numpy as np
 import PyQt5.QtCore  # noqa: F401  (pyqtgraph binds to the Qt already imported)
-from PyQt5.QtCore import QRectF
-from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem
+from PyQt5.QtCore import QRectF, Qt
+from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsView
 
 # PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
 os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
@@ -142,6 +144,12 @@ class JointPlots(pg.GraphicsLayoutWidget):
         self.curves_drawn = 0  # setData calls, for bench_gui
         self.highlighted = np.zeros(len(self.joints), dtype=bool)
         self.setBackground("#101010")
+        # The scene paints every pixel of the view (its background brush): Qt need not fill
+        # the viewport first (the window's style sheet would), nor save and restore the
+        # painter around each item, nor pad each dirty rectangle for antialiasing (off).
+        self.viewport().setAttribute(Qt.WA_OpaquePaintEvent)
+        for flag in (QGraphicsView.DontSavePainterState, QGraphicsView.DontAdjustForAntialiasing):
+            self.setOptimizationFlag(flag, True)
         columns = [tuple(c) for c in (columns or default_columns(self.joints))]
         placed = [j for c in columns for j in c]
         if sorted(placed) != sorted(self.joints):
