@@ -16,11 +16,13 @@ import struct
 import threading
 import time
 
+import numpy as np
 from sensor_msgs.msg import Image
 
 _HEAD = struct.Struct("<3II")      # seq, secs, nsecs, frame_id length
 _SIZE = struct.Struct("<2II")      # height, width, encoding length
 _TAIL = struct.Struct("<BII")      # is_bigendian, step, data length
+_LENGTH = struct.Struct("<I")      # TCPROS: each message's length before it
 
 
 _thread = threading.local()   # one rospy receiving thread per connection
@@ -54,3 +56,67 @@ class ReceivedImage(Image):
         _thread.cpu_s = now
         self.receive_s = 0.0 if last is None else now - last
         return self
+
+
+class DirectRead:
+    """A subscriber connection's reading, one image message into its own buffer.
+
+    rospy reads a message in recv calls of ``buff_size`` bytes (each a new bytes object),
+    appends them to a BytesIO and copies the message out of it again (rospy/msg.py
+    deserialize_messages): two copies of every frame in Python and many small reads. Its
+    protocol object may read the rest of a message from the socket itself
+    (``read_messages(b, msg_queue, sock)``), and this does: once the 4-byte length is in, the
+    message's bytes go straight from the socket into one new array (``recv_into``), which
+    ReceivedImage keeps as the pixels. The first recv is kept small so little passes
+    through rospy's buffer. Anything unusual (a whole message already buffered) goes
+    rospy's way.
+    """
+
+    FIRST_READ = 4096
+
+    def __init__(self, protocol):
+        self.protocol = protocol
+        self.fallback = protocol.read_messages
+        self.direct = 0      # messages read this way (the rest went rospy's)
+        protocol.buff_size = self.FIRST_READ
+
+    def __call__(self, b, msg_queue, sock):
+        have = b.tell()
+        if have < _LENGTH.size:
+            return
+        view = b.getbuffer()
+        try:
+            (size,) = _LENGTH.unpack_from(view, 0)
+            if have >= _LENGTH.size + size:   # all there already: nothing to save
+                view.release()
+                return self.fallback(b, msg_queue, sock)
+            out = np.empty(size, np.uint8)
+            dst = memoryview(out)
+            n = have - _LENGTH.size
+            dst[:n] = view[_LENGTH.size:have]
+        finally:
+            view.release()
+        b.seek(0)
+        b.truncate(0)
+        while n < size:
+            got = sock.recv_into(dst[n:], size - n)
+            if not got:
+                from rospy.exceptions import TransportTerminated
+                raise TransportTerminated("unable to receive data from sender, check "
+                                          "sender's logs for details")
+            n += got
+        msg_queue.append(self.protocol.recv_data_class().deserialize(dst))
+        self.direct += 1
+
+
+def read_directly(subscriber):
+    """DirectRead on each connection of a rospy Subscriber not yet reading so (call it now
+    and then: connections come and go); returns how many were new."""
+    impl = getattr(subscriber, "impl", None)
+    new = 0
+    for conn in list(getattr(impl, "connections", None) or ()):
+        protocol = getattr(conn, "protocol", None)
+        if protocol is not None and not isinstance(protocol.read_messages, DirectRead):
+            protocol.read_messages = DirectRead(protocol)
+            new += 1
+    return new

@@ -29,7 +29,7 @@ from ..core import commands
 from ..core.camera_session import CameraWatch, DepthModeChooser, FrameStats
 from ..core.depth import intrinsics_from_matrix
 from ..core.stage_timing import StageTimes
-from .image_receive import ReceivedImage
+from .image_receive import ReceivedImage, read_directly
 from .messages import ArmCommandMessages
 from .skeletal_feed import SkeletalFeed
 from .skeletal_frames import FrameWorker
@@ -214,6 +214,9 @@ class SkeletalModelNode(FrameWorker):
     def spin_once(self):
         self.feed.publish(self._enabled)
         self._watch_camera()
+        # New image connections read each frame straight into its buffer (image_receive).
+        for sub in (self.sub_color, self.sub_depth):
+            read_directly(sub.sub)
 
     def _watch_camera(self):
         now = time.monotonic()
