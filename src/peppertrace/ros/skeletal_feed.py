@@ -41,12 +41,15 @@ class SkeletalFeed:
             self._sent = self._seq
         if not enabled or self.pub.get_num_connections() == 0:
             return
-        t0 = time.perf_counter()
+        # CPU time of this thread, not wall time: the feed is off the worker's path, so what
+        # it costs is the CPU it takes from inference (as the receive stage is measured);
+        # wall time on a busy machine would count the time other threads held the core.
+        t0 = time.thread_time()
         # The camera's header: a feed image and the command made from it share the stamp, so
         # a recording can show each command beside the frame it came from.
         self.pub.publish(bgr_message(self.draw(img, order, pose, tracked), header))
         if self.spent is not None:
-            self.spent(time.perf_counter() - t0)
+            self.spent(time.thread_time() - t0)
 
     def draw(self, img, order, pose, tracked):
         """A new BGR image of the frame (scaled down to ``width``) with the skeleton drawn."""
