@@ -227,11 +227,12 @@ def _burner():
     return subprocess.Popen([sys.executable, "-c", BURN], start_new_session=True)
 
 
-def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0, bgr=False):
+def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0, bgr=False,
+                models=None):
     from peppertrace.io.pose import available_models, usable_cores
     from ._ros import private_master
     installed = available_models()
-    runs = [r for r in RUNS if r[0] in installed]
+    runs = [r for r in RUNS if r[0] in installed and (not models or r[0] in models)]
     cores = usable_cores()
     counts = sorted({1, cores})
     frames = {size: load_frames(int(fps * 2), size) for _, size, _ in runs}
@@ -260,7 +261,7 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0
                 m = measure(feeder, node, frames[size], size, fps, dur, enc)
                 tag = f"skeletal node {model} {size[0]}x{size[1]} fed {fps:.0f} fps {dur:.0f} s"
                 rows += node_rows(tag, m, fps, alone[model, size], long)
-                if long and cores > 1:   # the chooser's own comparison runs, same node
+                if long and cores > 1 and compare_seconds > 0:   # the chooser's own comparison runs, same node
                     chooser["idle"] = measure(feeder, node, frames[size], size, fps,
                                               compare_seconds, enc)
                     burner = _burner()
@@ -334,12 +335,15 @@ def main(argv=None):
                         help="the full 1280x720 run's length (the drop target is over 60 s)")
     parser.add_argument("--seconds", type=float, default=8.0, help="the other runs' length")
     parser.add_argument("--compare-seconds", type=float, default=10.0,
-                        help="each thread-chooser comparison run's length")
+                        help="each thread-chooser comparison run's length (0: none)")
+    parser.add_argument("--models", nargs="+", choices=[r[0] for r in RUNS],
+                        help="only these models' rows (default: every installed one)")
     parser.add_argument("--bgr", action="store_true",
                         help="send bgr8 colour (the video driver's) instead of rgb8")
     args = parser.parse_args(argv)
     os.environ.setdefault("GLOG_minloglevel", "2")
-    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds, bgr=args.bgr)
+    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds, bgr=args.bgr,
+                       models=args.models)
     from peppertrace.bench.__main__ import print_rows
     print_rows(rows)
     return 0
