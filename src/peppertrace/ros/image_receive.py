@@ -12,6 +12,7 @@ its previous message: reading the socket into rospy's buffers (which copy each m
 twice more, in rospy itself), the synchroniser and callbacks of that message, and this
 deserialisation: all the work a frame costs before the worker sees it.
 """
+import socket
 import struct
 import threading
 import time
@@ -66,7 +67,7 @@ class DirectRead:
     deserialize_messages): two copies of every frame in Python and many small reads. Its
     protocol object may read the rest of a message from the socket itself
     (``read_messages(b, msg_queue, sock)``), and this does: once the 4-byte length is in, the
-    message's bytes go straight from the socket into one new array (``recv_into``), which
+    message's bytes go straight from the socket into one new array (one ``recv_into``), which
     ReceivedImage keeps as the pixels. The first recv is kept small so little passes
     through rospy's buffer. Anything unusual (a whole message already buffered) goes
     rospy's way.
@@ -99,7 +100,9 @@ class DirectRead:
         b.seek(0)
         b.truncate(0)
         while n < size:
-            got = sock.recv_into(dst[n:], size - n)
+            # MSG_WAITALL: one call (one wake-up) for the rest of the frame, not one per
+            # segment that arrived; it returns less only at a signal or the connection's end.
+            got = sock.recv_into(dst[n:], size - n, socket.MSG_WAITALL)
             if not got:
                 from rospy.exceptions import TransportTerminated
                 raise TransportTerminated("unable to receive data from sender, check "
