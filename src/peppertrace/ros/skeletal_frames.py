@@ -108,13 +108,18 @@ class FrameWorker:
         intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
         res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
         t_processed = time.monotonic()
+        c_processed = time.thread_time()
         self.stats["processed"] += 1
         self.frames.done_at.append(time.monotonic())
         self.feed.offer(img, order, res.pose, res.tracked, color.header)
         self._handle_result(res, color.header.stamp, received)
         t_end = time.monotonic()
+        publish_cpu = time.thread_time() - c_processed
         # Seconds per stage (core.stage_timing); "transport" is camera stamp -> our callback
-        # (the same clock only).
+        # (the same clock only). "publish" is this thread's CPU time, as receive and feed
+        # are: its publishes hand the GIL to rospy's writer threads and wait to get it back,
+        # and that wait (other threads' work, counted where they are) was most of its wall
+        # time (1.5 ms wall, 0.5 ms CPU at 1280x720 on the busy 2-core machine).
         transport = rospy.get_time() - (t_end - received) - stamp
         parts = getattr(self.pipeline, "last_stages", None) or {}
         inference = self.pipeline.last_inference_s
@@ -123,7 +128,7 @@ class FrameWorker:
             transport=transport, wait=t_start - received, decode=t_converted - t_start,
             receive=getattr(color, "receive_s", 0.0) + getattr(depth_msg, "receive_s", 0.0),
             rest=max(0.0, pipeline_s - sum(parts.values(), 0.0) - (0.0 if parts else inference)),
-            publish=t_end - t_processed, frame=t_end - received,
+            publish=publish_cpu, frame=t_end - received,
             **{**parts, "inference": inference})
         # Running totals: a benchmark divides their change by the change of "processed".
         self.stats["work_s"] += t_end - t_start
