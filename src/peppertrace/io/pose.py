@@ -198,21 +198,23 @@ def draw_skeleton(bgr, result, min_visibility=0.5, tracked=True, text=None, copy
         if _CONNECTIONS is None:
             _CONNECTIONS = _connections()
         scale = max(1, round(out.shape[1] / 640))
-        pts = result.pixels
-        vis = result.visibility >= min_visibility
+        # Whole arrays at once: a numpy call per landmark cost more than the drawing (the
+        # node's feed draws ten times a second).
+        pixels = np.asarray(result.pixels, dtype=float)
+        finite = np.isfinite(pixels).all(axis=1)
+        vis = ((result.visibility >= min_visibility) & finite).tolist()
+        pts = [tuple(p) for p in np.where(finite[:, None], np.rint(pixels), 0).astype(int)
+               .tolist()]
         line = (0, 220, 0) if tracked else (160, 160, 160)
         for a, b in _CONNECTIONS:
             if vis[a] and vis[b]:
-                cv2.line(out, _pt(pts[a]), _pt(pts[b]), line, 2 * scale, cv2.LINE_AA)
+                cv2.line(out, pts[a], pts[b], line, 2 * scale, cv2.LINE_AA)
         for i, p in enumerate(pts):
-            if vis[i] and np.all(np.isfinite(p)):
+            if vis[i]:
                 colour = (0, 0, 255) if i in REQUIRED_LANDMARKS else (255, 200, 0)
-                cv2.circle(out, _pt(p), 3 * scale, colour, -1, cv2.LINE_AA)
+                cv2.circle(out, p, 3 * scale, colour, -1, cv2.LINE_AA)
     if text:
         cv2.putText(out, text, (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (0, 255, 255), 2,
                     cv2.LINE_AA)
     return out
 
-
-def _pt(p):
-    return int(round(float(p[0]))), int(round(float(p[1])))
