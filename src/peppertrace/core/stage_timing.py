@@ -3,12 +3,13 @@ inference (the node's status and `make bench` report these).
 
 Stages, in seconds per frame (the node measures them, this only keeps and sums them):
 transport (camera stamp -> our callback: the same clock only), receive (CPU of the threads
-receiving the colour and depth messages: socket, rospy's buffers, deserialising), wait (callback -> worker: queueing, no work), decode (the
-message's pixels as arrays: views), convert (colours for MediaPipe), inference (MediaPipe),
-lift (its landmarks to 3D points), arms (retargeting, filter, safety), rest (the pipeline's
-own bookkeeping), publish (events and commands), feed (drawing, encoding and publishing the
-skeleton image, charged to the frames processed since the last feed image) and frame
-(callback -> done).
+receiving the colour and depth messages: socket, buffers, deserialising), wait (callback ->
+worker: queueing, no work), decode (the message's pixels as arrays: views), convert (colours
+for MediaPipe), inference (MediaPipe), lift (its landmarks to 3D points), arms (retargeting,
+filter, safety), rest (the pipeline's own bookkeeping), publish (CPU time of sending events
+and commands), feed (CPU time of drawing, encoding and publishing the skeleton image, charged
+to the next frame processed) and frame (callback -> done). CPU time rather than wall time
+where another thread does the work: on a busy machine its wall time is mostly waiting.
 
 Overhead is the work done for a frame outside inference: every stage but transport, wait,
 inference and frame. Target: under 10% of inference.
