@@ -123,3 +123,20 @@ def test_lost_probes_on_busy_cores_take_at_most_their_budget_of_the_time():
         ch.observe(dt)
     assert ch.checks >= 3, "still re-checked now and then"
     assert lost / (clock.t - start) <= 0.03
+
+
+def test_the_detector_frame_after_a_switch_does_not_lose_a_faster_count():
+    """The first frame at a new count also runs the person detector (MediaPipe restarts its
+    tracking): 2.8x one thread's tracked frame here. Two threads are faster on every tracked
+    frame after it, so they are kept."""
+    ch, clock = chooser()
+    switched_at = []
+
+    def seconds(threads):
+        switched_at.append(threads)
+        fresh = len(switched_at) < 2 or switched_at[-2] != threads
+        return IDLE[1] * 2.8 if threads == 2 and fresh else IDLE[threads]
+
+    feed(ch, clock, seconds, 40)
+    assert ch.kept == 2 and ch.current == 2
+    assert ch.measured[2] == pytest.approx(IDLE[2])

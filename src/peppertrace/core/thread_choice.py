@@ -15,7 +15,7 @@ machine runs at the moment, so it is measured, never guessed from the load:
   load came or went), or three frames in a row take over ``give_up`` times it, the others
   are measured again. A steady machine is never probed, so the steady state pays nothing;
 - a probe of another count gives up at its first frame slower than ``give_up`` times the
-  best median so far, so a hopeless probe on busy cores costs one frame. A probe that gave
+  best median so far (twice that for the ``settle`` frames, which run the detector), so a hopeless probe on busy cores costs one frame. A probe that gave
   up is tried again later without a drift (one spike must not rule a count out for good);
   checks that change nothing come ever more rarely (``recheck_s``: the first and the
   longest gap), and never so often that lost probes take more than ``probe_budget`` of the
@@ -61,8 +61,10 @@ class ThreadChooser:
         """One frame's inference time at ``current`` threads -> the count for the next."""
         if len(self.candidates) == 1:
             return self.current
-        if self.measuring and self.measured and \
-                seconds > self.give_up * min(self.measured.values()):
+        # The frames right after a switch also run the person detector: they give up only when
+        # far slower still, or a count that is faster on tracked frames would never be kept.
+        give_up = self.give_up * (2.0 if self._skip > 0 else 1.0)
+        if self.measuring and self.measured and seconds > give_up * min(self.measured.values()):
             return self._decide(lost=self.current, cost=seconds)   # hopeless: stop at once
         if self._skip > 0:
             self._skip -= 1
