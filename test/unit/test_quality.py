@@ -136,3 +136,23 @@ def test_commands_are_counted_by_their_stamp_when_the_arms_arrive_apart(tmp_path
     motion, _ = motion_of_paths([path])
     assert motion.commands == 10
     assert quality(motion, 0.5)["commands"] == 10
+
+
+def test_commands_of_parts_received_apart_are_counted_once_each_and_never_merged():
+    """58 commands at 30 Hz: both arms' messages received up to 14 ms apart (under half a
+    period), command 20 delayed 25 ms on its way (8 ms before command 21), the head missing from two of them and a stop that cut the right arm's last
+    message; an extra head message alone, later, is a command of its own."""
+    from peppertrace.core.quality import command_times
+    rng = np.random.default_rng(3)
+    frames = np.arange(58) / 30.0
+    left = frames + rng.uniform(0, 0.004, 58)
+    right = frames[:-1] + rng.uniform(0.010, 0.014, 57)
+    head = np.delete(frames, [10, 40]) + rng.uniform(0, 0.014, 56)
+    head = np.append(head, frames[-1] + 0.2)
+    for part in (left, right, head):
+        part[np.abs(part - frames[20]) < 0.016] += 0.025
+    tracks = {"LShoulderPitch": (left, np.zeros(58)), "RShoulderPitch": (right, np.zeros(57)),
+              "HeadYaw": (head, np.zeros(57))}
+    times = command_times(tracks)
+    assert len(times) == 59
+    assert np.all(np.diff(times) > 0)

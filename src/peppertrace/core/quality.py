@@ -105,22 +105,29 @@ def speed_limited(name, t, q, speed_fraction):
 
 
 def command_times(tracks):
-    """The commands' times: one per command even when its arms came in separate messages.
+    """The commands' times: one per command even when its parts came in separate messages.
 
-    A recorder stamps each arm's message on receipt, a little apart and not always in the
-    same order; the skeletal model sends every command to both arms, so when every joint has
-    as many samples, the k-th sample of each is the k-th command. Otherwise samples closer
-    than half a command period are one command.
+    A recorder stamps each part's message on receipt, a little apart and not always in the
+    same order. When every joint has as many samples, the k-th sample of each is the k-th
+    command. Otherwise (a part not tracked all the time, or a start or stop cutting between
+    a command's messages) the joint sampled most often is the clock: each of its samples is
+    a command, and another part's sample further than half a command period from all of them
+    is a command of its own. Receipt jitter never merges two commands this way.
     """
-    series = [t for t, _ in tracks.values()]
+    series = [np.asarray(t, dtype=float) for t, _ in tracks.values()]
     if len({len(t) for t in series}) == 1:
         return np.min(np.vstack(series), axis=0)
-    times = np.unique(np.concatenate(series))
-    periods = [float(np.median(np.diff(t))) for t in series if len(t) > 1]
-    if len(times) < 2 or not periods:
-        return times
-    keep = np.concatenate([[True], np.diff(times) > 0.5 * min(periods)])
-    return times[keep]
+    clock = max(series, key=len)
+    if len(clock) < 2:
+        return np.unique(np.concatenate(series))
+    half = 0.5 * float(np.median(np.diff(clock)))
+    times = list(clock)
+    for t in np.unique(np.concatenate(series)):
+        i = int(np.searchsorted(times, t))
+        near = [abs(times[j] - t) for j in (i - 1, i) if 0 <= j < len(times)]
+        if min(near) > half:
+            times.insert(i, float(t))
+    return np.asarray(times)
 
 
 def _commands_where(names, tracks, mask_of, times):
