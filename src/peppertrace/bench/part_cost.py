@@ -22,21 +22,20 @@ XNNPACK).
 
     .venv/bin/python -m peppertrace.bench part_cost
 """
-import json
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from peppertrace.bench._child import print_rows, rows_in_child
+
 REPO = Path(__file__).resolve().parents[3]
 DATA = REPO / "test" / "data"
 RATE_HZ = 60.0
 TARGET = "<= 2"
-_ROWS_MARK = "ROWS "
 PARTS = ("arms retarget", "filter", "safety", "head", "hands")
 
 
@@ -206,22 +205,13 @@ def _cost_rows(frames=30, rounds=5):
 
 def bench_part_cost():
     """The rows, measured in a fresh child process."""
-    args = [sys.executable, "-m", "peppertrace.bench.part_cost", "--cost"]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        p for p in (str(REPO / "src"), os.environ.get("PYTHONPATH")) if p))
-    proc = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True, timeout=600)
-    for line in reversed(proc.stdout.splitlines()):
-        if line.startswith(_ROWS_MARK):
-            return [tuple(r) for r in json.loads(line[len(_ROWS_MARK):])]
-    raise RuntimeError(f"part cost benchmark failed (exit {proc.returncode}): "
-                       f"{proc.stderr[-2000:]}")
+    return rows_in_child("peppertrace.bench.part_cost", ["--cost"], "part cost")
 
 
 if __name__ == "__main__":
     if sys.argv[1:] == ["--cost"]:
         os.environ.setdefault("GLOG_minloglevel", "2")
-        print(_ROWS_MARK + json.dumps(_cost_rows()))
+        print_rows(_cost_rows())
     elif sys.argv[1:] == ["--parts"]:
         # The pipeline alone, without MediaPipe: for profiling.
         for k, v in time_parts(*load_recorded()).items():

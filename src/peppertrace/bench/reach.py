@@ -15,10 +15,8 @@
 
     .venv/bin/python -m peppertrace.bench reach
 """
-import json
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -30,13 +28,14 @@ from ..core.retargeting import landmarks_to_vector
 from ..core.synthetic import human_landmarks, random_poses
 from . import reach_reference as ref
 
+from peppertrace.bench._child import print_rows, rows_in_child
+
 REPO = Path(__file__).resolve().parents[3]
 MOCAP = REPO / ".cache" / "samples" / "mocap" / "bvhtools_test.bvh"
 WORLD = REPO / "test" / "data" / "pose2sim_cam01_moving_world.npy"
 MOCAP_STEP = 24          # every 24th frame of 7184 (0.8 s apart): 300 frames, 600 arms
 SYNTHETIC = 10000
 REACHABLE_DEG = 0.5
-_ROWS_MARK = "ROWS "
 
 
 def load_mocap():
@@ -138,16 +137,7 @@ def bench_reach_regret():
 
 def bench_reach_cost():
     """Arm retargeting, and retarget + filter + safety, as a share of MediaPipe full."""
-    args = [sys.executable, "-m", "peppertrace.bench.reach", "--cost"]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        p for p in (str(REPO / "src"), os.environ.get("PYTHONPATH")) if p))
-    proc = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True, timeout=600)
-    for line in reversed(proc.stdout.splitlines()):
-        if line.startswith(_ROWS_MARK):
-            return [tuple(r) for r in json.loads(line[len(_ROWS_MARK):])]
-    raise RuntimeError(f"reach cost benchmark failed (exit {proc.returncode}): "
-                       f"{proc.stderr[-2000:]}")
+    return rows_in_child("peppertrace.bench.reach", ["--cost"], "reach cost")
 
 
 def _per_frame_us(step, frames):
@@ -215,7 +205,7 @@ def _cost_rows(frames=30, rounds=3):
 if __name__ == "__main__":
     if sys.argv[1:] == ["--cost"]:
         os.environ.setdefault("GLOG_minloglevel", "2")
-        print(_ROWS_MARK + json.dumps(_cost_rows()))
+        print_rows(_cost_rows())
     else:
         for row in bench_reach_regret() + bench_reach_cost():
             print(row)

@@ -10,14 +10,14 @@ Frames: the sample video (a real person, portrait 1080x1920) letterboxed to 640x
 - ``pipeline_latency_p50/p95``: per-frame time from frame to command without queueing.
 """
 import json
-import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import cv2
 import numpy as np
+
+from peppertrace.bench._child import print_rows, rows_in_child
 
 REPO = Path(__file__).resolve().parents[3]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
@@ -107,25 +107,13 @@ def _pipeline_bench(frames=60, models=None):
 
 def _in_child(which, kwargs, module="peppertrace.bench.skeletal", timeout=600):
     """Rows of ``module``'s ``which`` benchmark, run in a fresh Python (see bench_skeletal)."""
-    args = [sys.executable, "-m", module, "--rows", which, json.dumps(kwargs)]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        p for p in (str(REPO / "src"), os.environ.get("PYTHONPATH")) if p))
-    proc = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True, timeout=timeout)
-    for line in reversed(proc.stdout.splitlines()):
-        if line.startswith(_ROWS_MARK):
-            return [tuple(r) for r in json.loads(line[len(_ROWS_MARK):])]
-    raise RuntimeError(f"{which} benchmark failed (exit {proc.returncode}): "
-                       f"{proc.stderr[-2000:]}")
-
-
-_ROWS_MARK = "ROWS "
+    return rows_in_child(module, ["--rows", which, json.dumps(kwargs)], which, timeout)
 
 
 def main():
     if sys.argv[1:2] == ["--rows"]:
         run = {"pipeline": _pipeline_bench}[sys.argv[2]]
-        print(_ROWS_MARK + json.dumps(run(**json.loads(sys.argv[3]))), flush=True)
+        print_rows(run(**json.loads(sys.argv[3])))
         return 0
     rows = bench_skeletal()
     for name, value, unit, target in rows:

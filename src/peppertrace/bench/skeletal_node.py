@@ -32,7 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from peppertrace.core import topics
-from peppertrace.bench.skeletal import REPO, _in_child, _ROWS_MARK, _time_each, load_frames
+from peppertrace.bench._child import print_rows
+from peppertrace.bench.skeletal import REPO, _in_child, _time_each, load_frames
 
 # (model, size, long run?): the rows.
 RUNS = (("full", (1280, 720), True), ("lite", (640, 480), False), ("heavy", (1280, 720), False))
@@ -326,7 +327,7 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     if argv[:1] == ["--rows"]:
         rows = {"node": _node_bench}[argv[1]](**json.loads(argv[2]))
-        print(_ROWS_MARK + json.dumps(rows), flush=True)
+        print_rows(rows)
         return 0
     parser = argparse.ArgumentParser(prog="python -m peppertrace.bench.skeletal_node",
                                      description=__doc__,

@@ -21,24 +21,18 @@ import numpy as np
 
 from peppertrace.core import topics
 
+from peppertrace.bench._child import print_rows, rows_in_child
+
 REPO = Path(__file__).resolve().parents[3]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
 WARMUP_S = 3.0
 TARGETS = {"video_driver": "<= 10", "recorder": "<= 5", "pepper_sim": "<= 5"}
-_ROWS_MARK = "ROWS "
 
 
 def bench_stack(seconds=10.0):
     """Rows: each node's % of one core beside its target, the rates it ran at, the load."""
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        p for p in (str(REPO / "src"), os.environ.get("PYTHONPATH")) if p))
-    proc = subprocess.run([sys.executable, "-m", "peppertrace.bench.stack", "--rows",
-                           json.dumps({"seconds": seconds})], env=env, capture_output=True,
-                          text=True, timeout=300)
-    for line in reversed(proc.stdout.splitlines()):
-        if line.startswith(_ROWS_MARK):
-            return [tuple(r) for r in json.loads(line[len(_ROWS_MARK):])]
-    raise RuntimeError(f"stack benchmark failed (exit {proc.returncode}): {proc.stderr[-2000:]}")
+    return rows_in_child("peppertrace.bench.stack", ["--rows", json.dumps({"seconds": seconds})],
+                         "stack", timeout=300)
 
 
 class _Counter:
@@ -136,7 +130,7 @@ def _stack_rows(seconds=10.0):
                             "_camera_fps:=30"], env, Path(tmp) / "video_driver.log")
             procs.append(video)
             pct, fps, load = _measure(_wait_pid("/video_driver", video), frames, seconds)
-            rows += [(f"video driver 360x640 as a 30 fps camera: frames/s received", fps,
+            rows += [("video driver 360x640 as a 30 fps camera: frames/s received", fps,
                       "fps", ">= 29"),
                      (f"video driver cpu (load {load})", pct, "% core",
                       TARGETS["video_driver"])]
@@ -170,7 +164,7 @@ def _stack_rows(seconds=10.0):
 
 def main():
     if sys.argv[1:2] == ["--rows"]:
-        print(_ROWS_MARK + json.dumps(_stack_rows(**json.loads(sys.argv[2]))), flush=True)
+        print_rows(_stack_rows(**json.loads(sys.argv[2])))
         return 0
     for name, value, unit, target in bench_stack():
         print(f"{name:60s} {value!s:>8} {unit:8s} {'' if target is None else target}")
