@@ -22,7 +22,8 @@ import math
 
 import numpy as np
 
-from .landmarks import L_ELBOW, L_INDEX, L_PINKY, L_WRIST, R_ELBOW, R_INDEX, R_PINKY, R_WRIST
+from .landmarks import (L_ELBOW, L_INDEX, L_PINKY, L_WRIST, R_ELBOW, R_INDEX, R_PINKY, R_WRIST,
+                        landmark_rows, visibility_list)
 from .pepper import OTHER_JOINT_LIMITS
 
 L_THUMB, R_THUMB = 21, 22
@@ -60,20 +61,7 @@ def _dist(a, b):
 def openness_from_pose(points, side, visibility=None, min_visibility=MIN_HAND_VISIBILITY):
     """Raw openness in [0, 1] of arm `side` ("L"/"R") from MediaPipe Pose landmarks, or None."""
     rows = _ROWS[side]
-    pts = points if isinstance(points, np.ndarray) and points.dtype == np.float64 else \
-        np.asarray(points, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 25:
-        raise ValueError(f"landmarks have shape {pts.shape}: expected (33, 3) MediaPipe Pose "
-                         "landmarks (x, y, z per row, NaN rows for landmarks not found)")
-    return _openness(pts.tolist(), rows, _vis_list(visibility), min_visibility)
-
-
-def _vis_list(visibility):
-    if visibility is None:
-        return None
-    if isinstance(visibility, np.ndarray):
-        return visibility.astype(float, copy=False).ravel().tolist()
-    return [float(v) for v in visibility]
+    return _openness(landmark_rows(points), rows, visibility_list(visibility), min_visibility)
 
 
 def _openness(pts, rows, vis, min_visibility):

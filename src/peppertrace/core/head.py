@@ -22,8 +22,7 @@ applies it to every path to the robot.
 """
 import math
 
-import numpy as np
-
+from .landmarks import landmark_rows, visibility_list
 from .pepper import OTHER_JOINT_LIMITS
 
 NOSE = 0
@@ -63,17 +62,6 @@ def _cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _rows(points):
-    """(33, 3) landmarks as a list of [x, y, z] lists of floats (a ValueError naming the
-    expected shape otherwise)."""
-    pts = points if isinstance(points, np.ndarray) and points.dtype == np.float64 else \
-        np.asarray(points, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 25:
-        raise ValueError(f"landmarks have shape {pts.shape}: expected (33, 3) MediaPipe Pose "
-                         "landmarks (x, y, z per row, NaN rows for landmarks not found)")
-    return pts.tolist()
-
-
 def _finite(*vectors):
     for v in vectors:
         if not (_isfinite(v[0]) and _isfinite(v[1]) and _isfinite(v[2])):
@@ -99,7 +87,7 @@ def _body_frame(rows):
 def body_frame(pts):
     """(x, y, z) unit axes (3-tuples) of the body frame from (33, 3) landmarks, or None (see
     module)."""
-    return _body_frame(_rows(pts))
+    return _body_frame(landmark_rows(pts))
 
 
 def _head_frame(rows, vis, min_visibility):
@@ -120,17 +108,9 @@ def _head_frame(rows, vis, min_visibility):
     return _cross(left, up), left, up
 
 
-def _vis_list(visibility):
-    if visibility is None:
-        return None
-    if isinstance(visibility, np.ndarray):
-        return visibility.astype(float, copy=False).ravel().tolist()
-    return [float(v) for v in visibility]
-
-
 def head_frame(pts, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
     """(forward, left, up) unit axes (3-tuples) of the head from the face landmarks, or None."""
-    return _head_frame(_rows(pts), _vis_list(visibility), min_visibility)
+    return _head_frame(landmark_rows(pts), visibility_list(visibility), min_visibility)
 
 
 def head_angles(points, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
@@ -142,7 +122,7 @@ def head_angles(points, visibility=None, min_visibility=MIN_FACE_VISIBILITY):
     `min_visibility`, it looks away from the camera (MAX_AWAY), or the frames are degenerate. Both angles
     are clipped into HEAD_YAW_RANGE and HEAD_PITCH_RANGE.
     """
-    return angles_from_rows(_rows(points), _vis_list(visibility), min_visibility)
+    return angles_from_rows(landmark_rows(points), visibility_list(visibility), min_visibility)
 
 
 def angles_from_rows(rows, vis=None, min_visibility=MIN_FACE_VISIBILITY):

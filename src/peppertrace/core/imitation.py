@@ -19,9 +19,9 @@ from collections import namedtuple
 import numpy as np
 
 from .landmarks import (L_ELBOW, L_HIP, L_INDEX, L_PINKY, L_SHOULDER, L_WRIST, R_ELBOW, R_HIP,
-                        R_INDEX, R_PINKY, R_SHOULDER, R_WRIST)
+                        R_INDEX, R_PINKY, R_SHOULDER, R_WRIST, landmark_rows, visibility_list)
 from .head_limits import clamp_pitch
-from .pose_parts import PoseHands, PoseHead, landmark_rows, visibility_list
+from .pose_parts import PoseHands, PoseHead
 from .pepper import (HEAD_JOINTS, HAND_JOINTS, IMITATED_JOINTS, JOINT_GROUPS,
                      OTHER_JOINTS_AT_REST, REST_VECTOR, joint_limits, max_velocity)
 

@@ -3,26 +3,12 @@ and the one per-frame conversion of MediaPipe's landmarks that they share.
 
 The per-frame parts work on plain floats: a numpy call on a 3-vector costs more than its
 arithmetic (FACTS.md section 6), so a frame's (33, 3) landmarks and (33,) visibility are
-turned into lists once (`landmark_rows`, `visibility_list`) and each part reads its rows there.
+turned into lists once (core.landmarks `landmark_rows`, `visibility_list`) and each part
+reads its rows there.
 """
-import numpy as np
-
 from .hands import HandOpenness
 from .head import angles_from_rows, head_angles
-
-
-def landmark_rows(points):
-    """(33, 3) landmarks as a list of [x, y, z] float lists."""
-    if isinstance(points, np.ndarray) and points.dtype == np.float64:
-        return points.tolist()
-    return np.asarray(points, dtype=float).tolist()
-
-
-def visibility_list(visibility):
-    """MediaPipe's visibility (33,) as a list of floats, or None."""
-    if visibility is None:
-        return None
-    return np.asarray(visibility, dtype=float).ravel().tolist()
+from .landmarks import landmark_rows, visibility_list
 
 
 class PoseHead:
