@@ -3,7 +3,7 @@ pitch range that narrows as the head turns (Aldebaran's table, core/head_limits.
 import math
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from peppertrace.core import head_limits
@@ -101,6 +101,9 @@ def stream(draw):
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(stream())
+# Found by hypothesis: a yaw-only turn back from a measured head pose outside its pitch range.
+@example((["HeadYaw"], dict({j: 0.0 for j in IMITATED_JOINTS}, HeadYaw=2.0, HeadPitch=0.25),
+          0.05, [[([0.0], 0.0)]]))
 def test_generated_head_and_hand_streams_send_nothing_unsafe(case):
     names, seed, fraction, messages = case
     r = CommandRule(fraction)

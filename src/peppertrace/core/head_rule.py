@@ -62,10 +62,15 @@ def head_problem(last, full, q, tol=1e-9):
         return ("head", f"{pitch:.4f} outside [{lo:.4f}, {hi:.4f}], the range at HeadYaw "
                 f"{yaw if yaw is None else round(yaw, 4)}")
     if all(n in last for n in (HEAD_YAW, HEAD_PITCH)) and yaw is not None:
+        # A move from a pose outside its range (a measured one) is outside until it enters:
+        # only leaving the range again is the move's fault.
+        entered = head_limits.inside(last[HEAD_YAW], last[HEAD_PITCH], 1e-7)
         for s in head_limits.crossings(last[HEAD_YAW], yaw):
             y = last[HEAD_YAW] + s * (yaw - last[HEAD_YAW])
             p = last[HEAD_PITCH] + s * (pitch - last[HEAD_PITCH])
-            if not head_limits.inside(y, p, 1e-7):
+            if head_limits.inside(y, p, 1e-7):
+                entered = True
+            elif entered:
                 return ("head path", "the straight move from the previous point leaves the "
                         f"pitch range at HeadYaw {y:.4f}")
     return None
