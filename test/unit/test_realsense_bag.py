@@ -127,6 +127,29 @@ def test_pyrealsense2_plays_an_old_bag_with_depth_aligned(tmp_path, frames):
     assert box[:, 0].mean() == pytest.approx(fy * centre[1] / centre[2] + cy, abs=1.5)
 
 
+def test_pyrealsense2_plays_every_frame_when_the_machine_is_slow_to_start(
+        tmp_path, frames, monkeypatch):
+    """A playback that starts in real time drops the frames it is late for: a machine busy for
+    a moment after start() (here a real pipeline whose start returns 0.3 s late, as a loaded
+    CI machine did) lost the recording's first frames. Non-real-time is set before it plays."""
+    import time
+
+    import pyrealsense2 as rs
+
+    class LateStart(rs.pipeline):
+        def start(self, *args):
+            profile = super().start(*args)
+            time.sleep(0.3)
+            return profile
+
+    path = tmp_path / "rec.bag"
+    write(path, frames)
+    monkeypatch.setattr(rs, "pipeline", LateStart)
+    source, got = read_all(path)
+    assert "read by pyrealsense2" in source.describe()
+    check_recording(source, got, frames)
+
+
 def test_rosbag_reader_agrees_with_pyrealsense2(tmp_path, frames):
     """`rosbag compress` (bz2) makes a bag pyrealsense2 cannot read (it crashes the process):
     the rosbag reader takes it, with the same frames, times, intrinsics and aligned depth."""

@@ -167,14 +167,17 @@ class RealSenseSource(_Source):
         try:
             cfg.enable_device_from_file(str(path), repeat_playback=False)
             self.pipe = rs.pipeline()
+            # Every frame, as fast as we read (the caller paces to the recorded times), from
+            # the first: a playback started in real time drops the frames it is late for,
+            # and on a loaded machine the moment between start() and set_real_time(False)
+            # cost the first frames. The resolved device is the one start() plays.
+            cfg.resolve(self.pipe).get_device().as_playback().set_real_time(False)
             self.profile = self.pipe.start(cfg)
         except RuntimeError as exc:
             raise SourceError(f"{path}: not a readable RealSense recording ({exc}): record one "
                               f"with 'peppertrace camera record OUT.db3' or realsense-viewer"
                               ) from exc
         self.playback = self.profile.get_device().as_playback()
-        # Every frame, as fast as we read: the caller paces to the recorded times.
-        self.playback.set_real_time(False)
         streams = {s.stream_type(): s for s in self.profile.get_streams()}
         if rs.stream.color not in streams:
             self.pipe.stop()
