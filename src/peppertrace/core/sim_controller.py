@@ -222,16 +222,17 @@ class SimController:
         n_clamped += n_collision + n_head
         absolute = start + times
         future = absolute > now
-        for col, j in enumerate(idx):
-            if not future.any():
-                # Stop here (empty trajectory), or go to the last point already due.
-                target = clamped[-1, col] if len(times) else self.positions[j]
+        if not future.any():
+            # Stop here (empty trajectory), or go to the last point already due.
+            for col, j in enumerate(idx):
                 self._plans[j] = None
-                self._holds[j] = target
-                continue
-            knot_t = np.concatenate(([now], absolute[future]))
-            knot_p = np.concatenate(([self.positions[j]], clamped[future, col]))
-            self._plans[j] = (knot_t, knot_p)
+                self._holds[j] = clamped[-1, col] if len(times) else self.positions[j]
+            return n_clamped
+        # Plain float lists: 150 commands a second each plan a few joints, and numpy's
+        # per-call cost on arrays this small was most of the simulator's time.
+        knot_t = [now] + absolute[future].tolist()
+        for j, column in zip(idx, clamped[future].T.tolist()):
+            self._plans[j] = (knot_t, [float(self.positions[j])] + column)
         return n_clamped
 
     def _collision_clamp(self, idx, rows):
@@ -278,7 +279,11 @@ class SimController:
             if plan is None:
                 continue
             knot_t, knot_p = plan
-            out[j] = np.interp(now, knot_t, knot_p)
+            if len(knot_t) == 2:   # one point ahead, as every live command: a straight line
+                (t0, t1), (p0, p1) = knot_t, knot_p
+                out[j] = p1 if now >= t1 else p0 + (p1 - p0) * max(0.0, now - t0) / (t1 - t0)
+            else:
+                out[j] = np.interp(now, knot_t, knot_p)
             if now >= knot_t[-1]:
                 # Finished: hold the last point from now on (and forget the plan).
                 self._holds[j] = knot_p[-1]
