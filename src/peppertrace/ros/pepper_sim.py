@@ -62,12 +62,15 @@ class PepperSim:
         self._reported = None
         self._reported_at = 0.0
         self._fk_warned = False
+        # rospy.get_time builds Time objects each call: a quarter of this node's CPU at 50
+        # ticks and 150 commands a second. On the wall clock time.time() is the same number.
+        self.clock = time.time if rospy.rostime.is_wallclock() else rospy.get_time
         self.subs = [rospy.Subscriber(cfg[TOPIC_KEYS[part]], JointTrajectory, self.on_command,
                                       callback_args=part, queue_size=20)
                      for part in CONTROLLERS]
 
     def on_command(self, msg, arm):
-        now = rospy.get_time()
+        now = self.clock()
         points = [(p.time_from_start.to_sec(), p.positions) for p in msg.points]
         stamp = msg.header.stamp.to_sec()
         topic = self.cfg[TOPIC_KEYS[arm]]
@@ -98,7 +101,7 @@ class PepperSim:
             report = self.ctl.report()
         if not force and report == self._reported:
             return
-        now = rospy.get_time()
+        now = self.clock()
         # speed_limited grows every step of a limited motion: a few updates a second tell
         # as much; anything else (a refusal, a clamp) goes out at once.
         only_speed = self._reported is not None and all(
@@ -109,11 +112,16 @@ class PepperSim:
         self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
 
     def tick(self):
-        now = rospy.get_time()
+        now = self.clock()
         with self.lock:
             pos, vel = self.ctl.step(now)
         msg = self._state
-        msg.header.stamp = rospy.Time.from_sec(now) if now else rospy.Time.now()
+        if now:   # the stamp set in place: a new Time a tick cost more than the rest of it
+            stamp = msg.header.stamp
+            stamp.secs = int(now)
+            stamp.nsecs = int((now - stamp.secs) * 1e9)
+        else:
+            msg.header.stamp = rospy.Time.now()
         msg.position = pos.tolist() + self.others
         msg.velocity = vel.tolist() + self._zeros
         self.state_pub.publish(msg)
