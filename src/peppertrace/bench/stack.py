@@ -3,8 +3,9 @@
 - video driver: the sample clip (1080x1920 at 60 fps) scaled to 360x640 and played as a
   30 fps camera (every other frame), looped, with one subscriber taking every frame;
 - demonstration recorder: idle (not connected) while those camera frames arrive;
-- simulated Pepper: /joint_states at 50 Hz while both arms get a command at 30 Hz, as
-  during a demonstration (nobody looks at its stick figure).
+- simulated Pepper: /joint_states at 50 Hz while each of its five controllers (both arms,
+  the head, both hands) gets a command at 30 Hz, as during a demonstration (nobody looks at
+  its stick figure).
 CPU time of each node's process (all threads) over `seconds` after a warm-up, from
 /proc/<pid>/stat: fairly independent of other users of the machine, whose load is printed
 beside the figures. Runs in a child process (rospy allows one node per process).
@@ -88,23 +89,24 @@ def _measure(pid, counter, seconds):
 
 
 def _commands(rospy, stop, hz=30.0):
-    """Both arms' commands at `hz`, as the skeletal model sends them while imitating."""
+    """Every part's command at `hz`, as the skeletal model sends them while imitating the
+    whole person (core.pepper.JOINT_GROUPS: both arms, the head, both hands)."""
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-    from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS,
-                                         RIGHT_ARM_JOINTS)
+    from peppertrace.core.pepper import ARM_JOINTS, JOINT_GROUPS, JOINT_LIMITS
     from peppertrace.core.synthetic import gesture
-    pubs = [(rospy.Publisher(topics.LEFT_ARM_COMMAND, JointTrajectory, queue_size=5),
-             list(LEFT_ARM_JOINTS), slice(0, 5)),
-            (rospy.Publisher(topics.RIGHT_ARM_COMMAND, JointTrajectory, queue_size=5),
-             list(RIGHT_ARM_JOINTS), slice(5, 10))]
+    pubs = [(rospy.Publisher(topic, JointTrajectory, queue_size=5), list(names))
+            for names, topic in JOINT_GROUPS.values()]
     lows, highs = (np.array([JOINT_LIMITS[j][k] for j in ARM_JOINTS]) for k in (0, 1))
     start = time.monotonic()
     n = 0
     while not stop.is_set():
+        t = time.monotonic() - start
         # Inside the limits, as the skeletal model's safety stage sends them.
-        q = np.clip(gesture(time.monotonic() - start), lows, highs)
-        for pub, names, part in pubs:
-            point = JointTrajectoryPoint(positions=q[part].tolist(),
+        q = dict(zip(ARM_JOINTS, np.clip(gesture(t), lows, highs).tolist()))
+        q.update(HeadYaw=0.3 * np.sin(t), HeadPitch=0.1 * np.sin(0.7 * t),
+                 LHand=0.5 + 0.4 * np.sin(0.5 * t), RHand=0.5 - 0.4 * np.sin(0.5 * t))
+        for pub, names in pubs:
+            point = JointTrajectoryPoint(positions=[float(q[j]) for j in names],
                                          time_from_start=rospy.Duration(1.0 / hz))
             pub.publish(JointTrajectory(joint_names=names, points=[point]))
         n += 1
@@ -150,7 +152,7 @@ def _stack_rows(seconds=10.0):
             pid = _wait_pid("/pepper_sim", sim)
             feeder.start()
             pct, hz, load = _measure(pid, states, seconds)
-            rows += [("pepper_sim /joint_states rate (commands 30 Hz per arm)", hz, "Hz",
+            rows += [("pepper_sim /joint_states rate (commands 30 Hz on each of 5 controllers)", hz, "Hz",
                       ">= 49"),
                      (f"pepper_sim cpu at 50 Hz (load {load})", pct, "% core",
                       TARGETS["pepper_sim"])]
