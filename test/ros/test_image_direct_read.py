@@ -78,3 +78,36 @@ def test_the_pixels_are_the_arrays_own_buffer_not_rospys(rospy_node):
     finally:
         sub.unregister()
         pub.unregister()
+
+
+def test_arrivals_are_counted_without_keeping_the_frames(rospy_node):
+    """ArrivalRead (the recorder's "frames arrive" guard): every frame, large or tiny, calls
+    the AnyMsg callback once, in order with the rest of the stream, and all large ones go
+    through the one reused buffer."""
+    from peppertrace.ros.image_receive import ArrivalRead
+    rospy = rospy_node
+    heard = []
+    sub = rospy.Subscriber(TOPIC + "3", rospy.AnyMsg, heard.append, queue_size=10,
+                           buff_size=2 ** 24)
+    pub = rospy.Publisher(TOPIC + "3", Image, queue_size=10)
+    try:
+        wait_until(lambda: pub.get_num_connections() and sub.get_num_connections(), 10,
+                   "the subscriber to connect")
+        assert read_directly(sub, ArrivalRead) == 1
+        reader = sub.impl.connections[0].protocol.read_messages
+        frames = _frames()
+        for f in frames * 2:
+            pub.publish(Image(height=f.shape[0], width=f.shape[1], encoding="bgr8",
+                              step=3 * f.shape[1], data=f.tobytes()))
+            rospy.sleep(0.02)
+        wait_until(lambda: len(heard) >= 2 * len(frames), 15, "every frame to be heard")
+        rospy.sleep(0.2)
+        assert len(heard) == 2 * len(frames)
+        assert all(isinstance(m, rospy.AnyMsg) for m in heard)
+        assert reader.direct >= 2 * 3
+        # One buffer, grown to the largest message (its pixels plus the header).
+        assert max(f.nbytes for f in frames) < len(reader._reused) < max(
+            f.nbytes for f in frames) + 1024
+    finally:
+        sub.unregister()
+        pub.unregister()

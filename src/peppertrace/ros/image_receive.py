@@ -91,8 +91,7 @@ class DirectRead:
             if have >= _LENGTH.size + size:   # all there already: nothing to save
                 view.release()
                 return self.fallback(b, msg_queue, sock)
-            out = np.empty(size, np.uint8)
-            dst = memoryview(out)
+            dst = self._buffer(size)
             n = have - _LENGTH.size
             dst[:n] = view[_LENGTH.size:have]
         finally:
@@ -108,18 +107,47 @@ class DirectRead:
                 raise TransportTerminated("unable to receive data from sender, check "
                                           "sender's logs for details")
             n += got
-        msg_queue.append(self.protocol.recv_data_class().deserialize(dst))
+        msg_queue.append(self._message(dst))
         self.direct += 1
 
+    def _buffer(self, size):
+        """Where a message of `size` bytes goes: its own array, which its pixels view."""
+        return memoryview(np.empty(size, np.uint8))
 
-def read_directly(subscriber):
-    """DirectRead on each connection of a rospy Subscriber not yet reading so (call it now
-    and then: connections come and go); returns how many were new."""
+    def _message(self, data):
+        return self.protocol.recv_data_class().deserialize(data)
+
+
+class ArrivalRead(DirectRead):
+    """DirectRead for a subscriber that only needs to know that a message came (an AnyMsg
+    callback, as the recorder's "frames arrive" guard): every message is read into one
+    buffer that is used again, and the callback gets an empty AnyMsg. rospy's own reading
+    of a 0.7 MB frame 30 times a second (a buffer of buff_size bytes a recv, then two
+    copies) was nearly all of the idle recorder's CPU."""
+
+    def __init__(self, protocol):
+        super().__init__(protocol)
+        self._reused = np.empty(0, np.uint8)
+
+    def _buffer(self, size):
+        if len(self._reused) < size:
+            self._reused = np.empty(size, np.uint8)
+        return memoryview(self._reused)[:size]
+
+    def _message(self, data):
+        from rospy import AnyMsg
+        return AnyMsg()
+
+
+def read_directly(subscriber, reader=DirectRead):
+    """`reader` (DirectRead, or ArrivalRead for an AnyMsg subscriber that only counts
+    arrivals) on each connection of a rospy Subscriber not yet reading so (call it now and
+    then: connections come and go); returns how many were new."""
     impl = getattr(subscriber, "impl", None)
     new = 0
     for conn in list(getattr(impl, "connections", None) or ()):
         protocol = getattr(conn, "protocol", None)
         if protocol is not None and not isinstance(protocol.read_messages, DirectRead):
-            protocol.read_messages = DirectRead(protocol)
+            protocol.read_messages = reader(protocol)
             new += 1
     return new

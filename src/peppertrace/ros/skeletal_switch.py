@@ -13,6 +13,7 @@ from std_srvs.srv import SetBool
 
 from peppertrace.core import interfaces
 from peppertrace.core.interfaces import InterfaceError
+from peppertrace.ros.image_receive import ArrivalRead, read_directly
 
 EVENTS = {"person_found", "person_lost", "camera_lost", "camera_ok"}
 
@@ -35,7 +36,8 @@ class RosSkeletalModelSwitch(interfaces.SkeletalModelSwitch):
         super().setup(post)
         self._subs = [
             # Only the arrival counts: AnyMsg leaves the pixels undecoded (an Image would
-            # build a 0.7 MB message 30 times a second in an otherwise idle node).
+            # build a 0.7 MB message 30 times a second in an otherwise idle node), and
+            # ArrivalRead (taken on by _watch) reads them into one buffer used again.
             rospy.Subscriber(self.color_topic, rospy.AnyMsg, self._on_frame, queue_size=1,
                              buff_size=2 ** 24),
             rospy.Subscriber(self.events_topic, String, self._on_event, queue_size=10),
@@ -57,6 +59,8 @@ class RosSkeletalModelSwitch(interfaces.SkeletalModelSwitch):
             self.post(msg.data)
 
     def _watch(self, _event):
+        if self._subs:
+            read_directly(self._subs[0], ArrivalRead)   # new camera connections
         ok = self.frames_arriving()
         if ok != self._camera_ok:
             if self._camera_ok is not None:
