@@ -8,7 +8,7 @@ the whole pipeline (core.retargeting) runs on them. Pepper's palm is read back t
 forward kinematics and the URDF's palm side (core.wrist.PALM_NORMAL_AT_ZERO, itself checked
 against pepper.urdf in test_wrist.py), not through the wrist-yaw formula under test.
 
-Frames: `still` 0 (both arms hanging, elbows bent ~38 deg forward in MediaPipe's world
+Frames: `still` 0 (both arms hanging, elbows bent 25..38 deg forward in MediaPipe's world
 landmarks) and `moving` 27 (the right forearm forward, near level, elbow bent ~54 deg).
 """
 import math
