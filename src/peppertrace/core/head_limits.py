@@ -15,6 +15,8 @@ and each leg stays inside one convex piece.
 """
 import math
 
+import numpy as np
+
 # (|HeadYaw| deg, lowest HeadPitch deg, highest HeadPitch deg), |yaw| increasing.
 HEAD_PITCH_TABLE = (
     (0.0, -40.5, 25.5),
@@ -46,6 +48,16 @@ def pitch_range(yaw):
         return NARROWEST
     a = abs(yaw)
     return _interp(a, _YAW, _LO), _interp(a, _YAW, _HI)
+
+
+def pitch_ranges(yaws, unknown=NARROWEST):
+    """pitch_range over an array of HeadYaw (rad): arrays (lowest, highest), with `unknown`
+    (a (low, high) pair) where a yaw is not finite. One np.interp per bound, for a plot's
+    whole buffer at each redraw."""
+    a = np.abs(np.asarray(yaws, dtype=float))
+    known = np.isfinite(a)
+    return (np.where(known, np.interp(a, _YAW, _LO), unknown[0]),
+            np.where(known, np.interp(a, _YAW, _HI), unknown[1]))
 
 
 def inside(yaw, pitch, tol=1e-9):

@@ -7,6 +7,8 @@ import threading
 
 import numpy as np
 
+from peppertrace.core import head_limits
+
 
 class JointBuffer:
     """Ring buffer of (time, 10-vector) samples with a fixed capacity.
@@ -123,6 +125,22 @@ def at_limit(values, lows, highs, margin):
     values = np.asarray(values, dtype=float)
     with np.errstate(invalid="ignore"):
         return (values <= np.asarray(lows) + margin) | (values >= np.asarray(highs) - margin)
+
+
+def limits_in_force(values, joints, lows, highs):
+    """`(lows, highs)` per joint for samples `values` (last axis: `joints`, one sample or
+    many): HeadPitch's range narrowed by the same sample's HeadYaw (core.head_limits, where
+    Pepper clamps the pitch), the plain `lows` / `highs` otherwise and where the yaw is not
+    known. Without both head joints in `joints`, just the plain limits."""
+    values = np.asarray(values, dtype=float)
+    lows = np.broadcast_to(np.asarray(lows, dtype=float), values.shape).copy()
+    highs = np.broadcast_to(np.asarray(highs, dtype=float), values.shape).copy()
+    if "HeadPitch" in joints and "HeadYaw" in joints:
+        p, y = joints.index("HeadPitch"), joints.index("HeadYaw")
+        lo, hi = head_limits.pitch_ranges(values[..., y], unknown=(-np.inf, np.inf))
+        lows[..., p] = np.maximum(lows[..., p], lo)
+        highs[..., p] = np.minimum(highs[..., p], hi)
+    return lows, highs
 
 
 def buffer_capacity(window_s, max_rate_hz):
