@@ -9,6 +9,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from peppertrace.core import head_limits
 from peppertrace.core.pepper import ARM_JOINTS, REST_POSTURE, joint_limits
 
 pytestmark = [pytest.mark.gui, pytest.mark.ros]
@@ -51,6 +52,11 @@ def test_head_and_hand_plots_follow_their_topics_against_their_limits(window, pu
     curve = w.part_plots.commanded_curves[0]
     qtbot.waitUntil(lambda: curve.getData()[1] is not None and len(curve.getData()[1])
                     and np.isclose(curve.getData()[1][-1], 0.29), timeout=5000)
+    # HeadPitch's plot draws its range at the commanded HeadYaw (narrower than at yaw 0).
+    bound = w.part_plots.pitch_bound_curves[1]
+    qtbot.waitUntil(lambda: len(bound.getData()[1]) and np.isclose(
+        bound.getData()[1][-1], head_limits.pitch_range(0.29)[1]), timeout=5000)
+    assert bound.getData()[1][-1] < head_limits.pitch_range(0.0)[1]
     measured = w.part_plots.measured_curves[3]
     qtbot.waitUntil(lambda: measured.getData()[1] is not None and len(measured.getData()[1])
                     and np.isclose(measured.getData()[1][-1], 0.6), timeout=5000)

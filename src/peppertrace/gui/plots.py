@@ -7,6 +7,11 @@ and hands: ``JointPlots(10, 0.05, joints=IMITATED_JOINTS, columns=(LEFT_ARM_JOIN
 ("HeadYaw", "LHand"), RIGHT_ARM_JOINTS + ("HeadPitch", "RHand")))``. `update_data` takes
 the buffers' snapshots, whose columns are in `joints` order.
 
+HeadPitch's range narrows as the head turns (core.head_limits): where both head joints are
+plotted, HeadPitch's plot also draws the range in force at the commanded HeadYaw over time
+(two thin lines inside the plain limit bands), and its "at limit" highlight judges each
+sample's pitch against its own yaw's range (gui.buffers.limits_in_force).
+
 Drawing at 30 redraws/s on a shared 2-core machine (bench_gui, target 25% of a core):
 - curves are WindowCurves (PlotCurveItems with fixed bounds, drawn as polylines: pyqtgraph's
   bookkeeping cost more than the drawing), fed at most one point per two pixels of the
@@ -33,7 +38,8 @@ os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
 import pyqtgraph as pg  # noqa: E402
 
 from peppertrace.core.pepper import ARM_JOINTS, joint_limits  # noqa: E402
-from peppertrace.gui.buffers import at_limit  # noqa: E402
+from peppertrace.core.head_limits import pitch_ranges  # noqa: E402
+from peppertrace.gui.buffers import at_limit, limits_in_force  # noqa: E402
 
 # One-pixel cosmetic pens: a thicker line is stroked as a polygon, which more than doubles
 # the GUI's CPU use at 30 redraws a second (bench_gui).
@@ -42,6 +48,9 @@ MEASURED_PEN = pg.mkPen("#ff9f1c", width=1)
 # Opaque colours: translucent fills cost a blend over the whole plot at every redraw.
 BAND_BRUSH = pg.mkBrush("#3b1f1f")
 BAND_PEN = pg.mkPen("#aa3030", width=1)
+# HeadPitch's range at the commanded HeadYaw: brighter than the plain bands' edges.
+BOUND_PEN = pg.mkPen("#ff6a6a", width=1)
+BOUND_TIP = "red lines: HeadPitch's range at the commanded HeadYaw (it narrows as the head turns)"
 NORMAL_BG = pg.mkColor("#181818")
 ALERT_BG = pg.mkColor("#4a1414")
 _PAD = 0.3  # rad shown beyond each limit, shaded, so a value at a limit is visible
@@ -157,6 +166,11 @@ class JointPlots(pg.GraphicsLayoutWidget):
         where = {j: (row, col) for col, c in enumerate(columns) for row, j in enumerate(c)}
         rows = max(len(c) for c in columns)
         self.plots, self.commanded_curves, self.measured_curves = [], [], []
+        # (low, high) curves of HeadPitch's range at the commanded HeadYaw; () without both.
+        self.pitch_bound_curves = ()
+        self._head = ((self.joints.index("HeadPitch"), self.joints.index("HeadYaw"))
+                      if {"HeadPitch", "HeadYaw"} <= set(self.joints) else None)
+        self.in_force = (self.lows.copy(), self.highs.copy())
         for i, joint in enumerate(self.joints):
             row, col = where[joint]
             last_row = row == len(columns[col]) - 1 or row == rows - 1
@@ -180,6 +194,13 @@ class JointPlots(pg.GraphicsLayoutWidget):
             meas = WindowCurve(bounds, pen=MEASURED_PEN)
             for curve in (cmd, meas):
                 plot.addItem(curve)
+            if self._head and i == self._head[0]:
+                self.pitch_bound_curves = (WindowCurve(bounds, pen=BOUND_PEN),
+                                           WindowCurve(bounds, pen=BOUND_PEN))
+                for curve in self.pitch_bound_curves:
+                    curve.setZValue(-5)   # over the bands, under the angles
+                    plot.addItem(curve)
+                plot.setToolTip(BOUND_TIP)
             if i == 0:
                 legend = plot.addLegend(offset=(4, 2), labelTextSize="7pt",
                                         brush=pg.mkBrush(16, 16, 16, 200))
@@ -223,19 +244,51 @@ class JointPlots(pg.GraphicsLayoutWidget):
     def update_data(self, now, commanded, measured):
         """Redraw from snapshots `(times, values)` of the two buffers (columns: `joints`)."""
         most = self.max_points()
-        for (t, v), curves in ((commanded, self.commanded_curves),
-                               (measured, self.measured_curves)):
-            self._draw(curves, t, v, now, most)
-        latest = commanded[1][-1] if len(commanded[1]) else np.full(len(self.joints), np.nan)
-        hit = at_limit(latest, self.lows, self.highs, self.margin)
-        if len(measured[1]):
-            hit |= at_limit(measured[1][-1], self.lows, self.highs, self.margin)
+        x, v = self._draw(self.commanded_curves, *commanded, now, most)
+        self._draw(self.measured_curves, *measured, now, most)
+        if self.pitch_bound_curves:
+            self._draw_pitch_bounds(x, v[:, self._head[1]])
+        hit, lows, highs = self._at_limit(commanded[1])
+        hit_m, lows_m, highs_m = self._at_limit(measured[1])
+        # The tooltip names the range that was hit (the commanded one when both were).
+        from_m = hit_m & ~hit
+        self.in_force = (np.where(from_m, lows_m, lows), np.where(from_m, highs_m, highs))
+        hit = hit | hit_m
         for i in np.flatnonzero(hit != self.highlighted):
             self._highlight(i, bool(hit[i]))
         self.highlighted = hit
         self.redraws += 1
 
+    def _at_limit(self, v):
+        """(hit, lows, highs) of the newest sample of `v` against the limits in force."""
+        if not len(v):
+            return np.zeros(len(self.joints), dtype=bool), self.lows, self.highs
+        lows, highs = limits_in_force(v[-1], self.joints, self.lows, self.highs)
+        return at_limit(v[-1], lows, highs, self.margin), lows, highs
+
+    def _draw_pitch_bounds(self, x, yaw):
+        """HeadPitch's range at each (thinned) commanded HeadYaw; where the yaw is not known,
+        a gap. A run of equal bounds (a still head, or one turned past the table's last row)
+        keeps only its ends: a flat line of two points."""
+        curves = self.pitch_bound_curves
+        known = np.isfinite(yaw)
+        if not known.any():
+            if not curves[0].empty:
+                for curve in curves:
+                    curve.setData([], [])
+                    curve.empty = True
+                self.curves_drawn += 2
+            return
+        bounds = pitch_ranges(yaw, unknown=(np.nan, np.nan))
+        for curve, b in zip(curves, bounds):
+            same = np.diff(b) == 0
+            keep = np.r_[True, ~(same[1:] & same[:-1]), True] if len(b) > 1 else slice(None)
+            curve.setData(x[keep], b[keep], finite=bool(known.all()))
+            curve.empty = False
+        self.curves_drawn += 2
+
     def _draw(self, curves, t, v, now, most):
+        """Draws the thinned samples; returns them `(x, v)` (x: seconds before `now`)."""
         keep = thin(len(t), most)
         x = t[keep] - now
         v = v[keep]
@@ -252,6 +305,7 @@ class JointPlots(pg.GraphicsLayoutWidget):
             curve.setData(x, v[:, i], finite=bool(full[i]))
             curve.empty = False
             self.curves_drawn += 1
+        return x, v
 
     def _highlight(self, i, on):
         plot, joint = self.plots[i], self.joints[i]
@@ -260,5 +314,9 @@ class JointPlots(pg.GraphicsLayoutWidget):
             plot.setTitle(f"{joint}  AT LIMIT", size="8pt", color="#ff6060", bold=True)
         else:
             plot.setTitle(joint, size="8pt", color="#d0d0d0")
-        plot.setToolTip(f"{joint} is at its limit "
-                        f"[{self.lows[i]:.2f}, {self.highs[i]:.2f}] rad" if on else "")
+        lo, hi = self.in_force[0][i], self.in_force[1][i]
+        narrowed = " (its range at this HeadYaw)" if (lo, hi) != (self.lows[i], self.highs[i]) \
+            else ""
+        base = BOUND_TIP if self.pitch_bound_curves and i == self._head[0] else ""
+        plot.setToolTip(f"{joint} is at its limit [{lo:.2f}, {hi:.2f}] rad{narrowed}" if on
+                        else base)
