@@ -117,7 +117,10 @@ def test_lost_probes_on_busy_cores_take_at_most_their_budget_of_the_time():
     lost = 0.0
     for _ in range(20000):          # busy for a long while, one thread a little noisy
         threads = ch.current
-        dt = BUSY[threads] * (1.0 if threads == 2 else 1 + 0.4 * (clock.t % 1.0 > 0.5))
+        # One thread at 1.4x (the load when it was chosen) for 5 s, then lighter half the
+        # time: each lighter spell looks like the load leaving, yet two threads stay hopeless.
+        heavy = clock.t - start < 5.0 or clock.t % 1.0 > 0.5
+        dt = BUSY[threads] * (1.0 if threads == 2 else 1 + 0.4 * heavy)
         clock.t += dt
         lost += dt if threads == 2 else 0.0
         ch.observe(dt)
@@ -125,9 +128,8 @@ def test_lost_probes_on_busy_cores_take_at_most_their_budget_of_the_time():
     assert lost / (clock.t - start) <= 0.03
 
 
-def test_the_detector_frame_after_a_switch_does_not_lose_a_faster_count():
-    """The first frame at a new count also runs the person detector (MediaPipe restarts its
-    tracking): 2.8x one thread's tracked frame here. Two threads are faster on every tracked
+def test_a_slow_first_frame_after_a_switch_does_not_lose_a_faster_count():
+    """The first frame at a new count runs colder: 2.8x one thread's usual frame here. Two threads are faster on every tracked
     frame after it, so they are kept."""
     ch, clock = chooser()
     switched_at = []
@@ -140,3 +142,24 @@ def test_the_detector_frame_after_a_switch_does_not_lose_a_faster_count():
     feed(ch, clock, seconds, 40)
     assert ch.kept == 2 and ch.current == 2
     assert ch.measured[2] == pytest.approx(IDLE[2])
+
+
+def test_more_load_on_one_thread_never_probes_more_threads():
+    """Kept at one thread on busy cores, the load grows: one thread gets twice as slow. More
+    load never makes two threads win, so they are not probed (each probe would cost a
+    hopeless frame)."""
+    ch, clock = chooser()
+    feed(ch, clock, IDLE, 200)
+    feed(ch, clock, BUSY, 200)                  # measured: one thread kept, nothing lost
+    assert ch.kept == 1
+    checks = ch.checks
+    used = feed(ch, clock, {1: 2 * BUSY[1], 2: 2 * BUSY[2]}, 2000)
+    assert 2 not in used and ch.checks == checks
+
+
+def test_two_threads_getting_faster_never_probe_one():
+    ch, clock = chooser()
+    feed(ch, clock, IDLE, 200)
+    checks = ch.checks
+    used = feed(ch, clock, {1: 0.5 * IDLE[1], 2: 0.5 * IDLE[2]}, 2000)
+    assert 1 not in used and ch.checks == checks

@@ -7,19 +7,22 @@ frame can take far longer than a one-thread one. Which count wins depends on wha
 machine runs at the moment, so it is measured, never guessed from the load:
 
 - measure: each candidate count runs ``window`` frames, one thread first (the first
-  ``settle`` after a switch are left out: the switch restarts MediaPipe's tracking, and that
-  frame runs the person detector as well); the median frame time of each is compared and
-  the fastest is kept (another count only when it is faster by more than ``margin``);
+  ``settle`` after a switch are left out: they run colder); the median frame time of each
+  is compared and the fastest is kept (another count only when it is faster by more than
+  ``margin``);
 - steady: the kept count runs on; when the median of its latest ``window`` frames has
-  drifted from the median it was chosen with by more than ``drift`` (slower or faster: the
-  load came or went), or three frames in a row take over ``give_up`` times it, the others
-  are measured again. A steady machine is never probed, so the steady state pays nothing;
+  drifted from the median it was chosen with by more than ``drift``, or three frames in a
+  row take over ``give_up`` times it, the counts that could now win are measured again:
+  fewer threads when it got slower (load came), more when it got faster (load went); more
+  load never makes more threads win. A steady machine is never probed, so the steady state
+  pays nothing;
 - a probe of another count gives up at its first frame slower than ``give_up`` times the
-  best median so far (twice that for the ``settle`` frames, which run the detector), so a hopeless probe on busy cores costs one frame. A probe that gave
-  up is tried again later without a drift (one spike must not rule a count out for good);
-  checks that change nothing come ever more rarely (``recheck_s``: the first and the
-  longest gap), and never so often that lost probes take more than ``probe_budget`` of the
-  time (one hopeless two-thread frame on busy cores can take a second: 30 frames dropped).
+  best median so far (twice that for the ``settle`` frames), so a hopeless probe on busy
+  cores costs one frame. A probe that gave up is tried again later without a drift (one
+  spike must not rule a count out for good); checks that change nothing come ever more
+  rarely (``recheck_s``: the first and the longest gap), and never so often that lost
+  probes take more than ``probe_budget`` of the time (one hopeless two-thread frame on busy
+  cores can take a second: 30 frames dropped).
 
 Nothing here times anything: the caller reports each frame's seconds (``observe``) and
 switches to ``current`` when it changes. Pure logic, tested with synthetic timings.
@@ -61,8 +64,8 @@ class ThreadChooser:
         """One frame's inference time at ``current`` threads -> the count for the next."""
         if len(self.candidates) == 1:
             return self.current
-        # The frames right after a switch also run the person detector: they give up only when
-        # far slower still, or a count that is faster on tracked frames would never be kept.
+        # The frames right after a switch run colder: they give up only when far slower
+        # still, or one slow first frame would lose a count that is faster on the rest.
         give_up = self.give_up * (2.0 if self._skip > 0 else 1.0)
         if self.measuring and self.measured and seconds > give_up * min(self.measured.values()):
             return self._decide(lost=self.current, cost=seconds)   # hopeless: stop at once
@@ -77,20 +80,26 @@ class ThreadChooser:
             self.measured[self.current] = median(self._times)
             return self._switch(self._queue.pop()) if self._queue else self._decide()
         # Steady: three frames in a row far too slow need no full window to be believed.
-        if len(self._times) >= 3 and min(self._times[-3:]) > self.give_up * self.baseline:
-            return self._recheck(median(self._times[-3:]))
-        if len(self._times) < self.window:
+        fewer = [n for n in self.candidates if n < self.current]
+        more = [n for n in self.candidates if n > self.current]
+        if fewer and len(self._times) >= 3 and \
+                min(self._times[-3:]) > self.give_up * self.baseline:
+            return self._recheck(median(self._times[-3:]), fewer)
+        if len(self._times) < self.window or self._clock() < self._next_check:
             return self.current
         med = median(self._times)
-        drifted = med > (1 + self.drift) * self.baseline or med < self.baseline / (1 + self.drift)
-        if (drifted or self._retry) and self._clock() >= self._next_check:
-            return self._recheck(med)
+        if self._retry:
+            return self._recheck(med, fewer + more)
+        if med > (1 + self.drift) * self.baseline and fewer:
+            return self._recheck(med, fewer)
+        if med < self.baseline / (1 + self.drift) and more:
+            return self._recheck(med, more)
         return self.current
 
-    def _recheck(self, med):
+    def _recheck(self, med, counts):
         self.checks += 1
         self.measured = {self.current: med}
-        self._queue = [n for n in reversed(self.candidates) if n != self.current]
+        self._queue = sorted(counts, reverse=True)   # popped from the end: fewest first
         self.measuring = True
         return self._switch(self._queue.pop())
 

@@ -87,7 +87,7 @@ class PoseEstimator:
     capped at the usable cores). ``adaptive`` (live use only): with more than one thread,
     run whichever of one thread and ``threads`` is faster, measured on the frames
     themselves (core.thread_choice); the landmarks of either thread count are identical,
-    but a switch restarts tracking, so results then depend on the machine's load (the
+    but each graph tracks on its own, so results then depend on the machine's load (the
     offline command keeps it off to stay reproducible).
     Raises ValueError for an unknown or uninstalled model.
     """
@@ -117,6 +117,11 @@ class PoseEstimator:
         # Every graph is built now: building one mid-stream would stall a frame by ~1 s.
         counts = self.chooser.candidates if self.chooser else (self.threads,)
         self._graphs = {n: _make_pose_class()(n, **options) for n in counts}
+        # A graph's first frame also sets its models up (~0.4 s idle, seconds loaded): the
+        # first frame goes through every graph, not the other one at the chooser's first
+        # probe in the middle of the stream. (A blank frame would not do: after one, a
+        # graph found nobody in the next eight frames of a person.)
+        self._cold = len(self._graphs) > 1
         if self.chooser:
             self.threads = self.chooser.current
         self._pose = self._graphs[self.threads]
@@ -146,13 +151,22 @@ class PoseEstimator:
         res = self._pose.process(rgb)
         self.last_s = time.perf_counter() - t0
         self.last_convert_s = t0 - t_in
+        if self._cold:
+            self._cold = False
+            for n, graph in self._graphs.items():
+                if n != self.threads:
+                    graph.process(rgb)
         if self.chooser is not None:
             threads = self.chooser.observe(self.last_s)
             if threads != self.threads:
-                # The other graph's tracking state is from another moment: start it afresh.
+                # The other graph resumes its own tracking, not restarted: measured on a
+                # moving person after 40-180 frames away, its first landmarks were as close
+                # to unbroken tracking as a restart's (arm landmarks within 9-12 px against
+                # 11-15) and a restart once lost the person for four frames, besides costing
+                # ~70 ms on a quiet machine and 300-900 ms on a loaded one (the graph and
+                # its models start again): dropped frames at every probe.
                 self.threads = threads
                 self._pose = self._graphs[threads]
-                self._pose.reset()
         if res.pose_landmarks is None:
             return None
         h, w = image.shape[:2]
