@@ -29,6 +29,7 @@ enable_service: /skeletal_model/enable
 status_topic: /skeletal_model/status
 start_enabled: false          # the statechart's Demonstrating state enables it
 sync_slop: 0.05               # s between a colour and a depth stamp of one pair
+frame_queue: 2                # frames waiting for inference; the oldest dropped beyond
 model: full                   # lite, full or heavy
 inference_threads: null       # null: every usable core, or one when measured faster
 min_detection_confidence: 0.5

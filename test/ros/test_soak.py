@@ -4,9 +4,9 @@ model and pepper_sim for PEPPERTRACE_SOAK_S seconds (default 600).
 Checked between the end of the warm-up and the end of the run:
 - the skeletal model's resident memory (VmRSS from /proc) grows by less than 20 MB;
 - nothing queues up: frames received but neither processed nor dropped do not grow
-  (the node keeps one newest frame), and the share of dropped frames in the last window is
-  not above the first's by more than 0.15 (drops are by design when inference is slower than
-  30 fps; a growing share would mean the node slows down);
+  (the node queues at most `frame_queue` frames), and the share of dropped frames in the
+  last window is not above the first's by more than 0.15 (drops are by design when
+  inference is slower than 30 fps; a growing share would mean the node slows down);
 - latency (image stamp -> /peppertrace/joint_angles received here) of the last window
   (a minute at full length) against the first: the median within 1.5 x + 15 ms. Why that
   tolerance: the machine's 2 cores are shared with other work, so a fixed factor covers a
@@ -181,7 +181,7 @@ def test_soak_video_at_30_fps(roscore, rospy_node, tmp_path):
     assert all(r[2] for r in lat), "a non-finite command"
     assert len(lat_first) > 10 and len(lat_last) > 10, numbers
     assert growth < RSS_GROWTH_MB, numbers
-    # The backlog is a constant (frames seen before world mode was chosen, the newest slot).
+    # The backlog is a constant (frames seen before world mode was chosen, the frame queue).
     assert c_last["backlog"] <= c_first["backlog"] + 2, numbers
     assert c_last["drop_share"] <= c_first["drop_share"] + 0.15, numbers
     assert np.median(lat_last) <= 1.5 * np.median(lat_first) + 0.015, numbers

@@ -85,6 +85,9 @@ SCHEMA = {
                      "latched JSON counters (frames, processed, dropped, tracked...), 1 Hz", ros_name),
     "start_enabled": (bool, False, "run inference from start (no statechart to enable it)"),
     "sync_slop": (float, 0.05, "seconds a colour and a depth stamp may differ to pair", positive),
+    "frame_queue": (int, 2, "frames that may wait for inference (oldest first): room for "
+                            "two absorbs one slow frame; when inference falls behind, the "
+                            "oldest is dropped (core/frame_queue.py)", positive),
     "model": (str, "full", "MediaPipe pose landmark model: lite, full or heavy", one_of(*MODELS)),
     "inference_threads": ((int, type(None)), None,
                           "XNNPACK inference threads; null = every usable core, or one thread "

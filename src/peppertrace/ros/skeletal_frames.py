@@ -1,10 +1,10 @@
-"""The skeletal_model node's worker thread: the newest frame through the pipeline to Pepper.
+"""The skeletal_model node's worker thread: the queued frames through the pipeline to Pepper.
 
-rospy's callbacks only store the newest frame in a one-frame slot (``_offer``, counting what
-it replaces); the worker thread takes it, decodes it (ros/images.py), runs the pipeline
-(peppertrace.io.skeletal), publishes the arm commands (ros/messages.py) and hands the frame
-to the feed (ros/skeletal_feed.py). The rules on stale frames and person events are
-core.camera_session's.
+rospy's callbacks only queue each frame (``_offer``; core.frame_queue: ``frame_queue`` frames
+at most, the oldest pushed out and counted as dropped); the worker thread takes the oldest,
+decodes it (ros/images.py), runs the pipeline (peppertrace.io.skeletal), publishes the arm
+commands (ros/messages.py) and hands the frame to the feed (ros/skeletal_feed.py). The
+rules on stale frames and person events are core.camera_session's.
 
 A mixin of SkeletalModelNode (ros/skeletal_model.py), which owns the publishers, the locks
 and the counters this half uses.
@@ -24,9 +24,9 @@ class FrameWorker:
         with self._cond:
             if not self._enabled:
                 return
-            if self._slot is not None:
+            # item: (mode, color, depth, monotonic receive time)
+            if self._queue.put(item) is not None:
                 self.stats["dropped"] += 1
-            self._slot = item   # (mode, color, depth, monotonic receive time)
             self._cond.notify()
 
     def processing_rate(self):
@@ -38,11 +38,11 @@ class FrameWorker:
     def _work(self):
         while True:
             with self._cond:
-                while self._slot is None and not self._stop:
+                while not len(self._queue) and not self._stop:
                     self._cond.wait(0.5)
                 if self._stop:
                     return
-                item, self._slot = self._slot, None
+                item = self._queue.take()
                 reset, self._pending_reset = self._pending_reset, False
                 new_filter, self._pending_filter = self._pending_filter, None
             try:   # nothing here may stop the worker: a reset or a frame that fails is told

@@ -1,7 +1,8 @@
 """The skeletal_model node: camera frames in, Pepper arm commands out.
 
-Threads: rospy's callbacks only store the newest frame (and count what they replace); one
-worker thread runs the pipeline (peppertrace.io.skeletal) on the newest frame
+Threads: rospy's callbacks only queue each frame (a short queue, core/frame_queue.py: the
+oldest dropped when it is full, and counted); one worker thread runs the pipeline
+(peppertrace.io.skeletal) on the queued frames, oldest first
 (ros/skeletal_frames.py); the main loop publishes the image feed at its own rate
 (ros/skeletal_feed.py) and watches for the camera going silent. Nothing is published when a needed landmark is
 missing, so Pepper's controllers hold the last command.
@@ -28,6 +29,7 @@ from trajectory_msgs.msg import JointTrajectory
 from ..core import commands
 from ..core.camera_session import CameraWatch, DepthModeChooser, FrameStats
 from ..core.depth import intrinsics_from_matrix
+from ..core.frame_queue import FrameQueue
 from ..core.stage_timing import StageTimes
 from .image_receive import ReceivedImage, read_directly
 from .messages import ArmCommandMessages
@@ -67,7 +69,7 @@ class SkeletalModelNode(FrameWorker):
                                                      warn=lambda text: self.log("WARN", text))
         self.valid_filters = self.pipeline.filter_names()
         self._cond = threading.Condition()
-        self._slot = None
+        self._queue = FrameQueue(cfg["frame_queue"])
         self._stop = False
         self._enabled = bool(cfg["start_enabled"])
         self._pending_reset = True
@@ -181,7 +183,7 @@ class SkeletalModelNode(FrameWorker):
         with self._camera_lock, self._cond:   # atomic with the worker's check and publish
             changed = self._enabled != bool(req.data)
             self._enabled = bool(req.data)
-            self._slot = None
+            self._queue.clear()
             if self._enabled and changed:
                 self._pending_reset = True
         if changed:

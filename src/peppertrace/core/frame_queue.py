@@ -1,0 +1,37 @@
+"""The frames waiting for the skeletal model's worker: a short queue, oldest first.
+
+A camera sends a frame every 33 ms and inference takes ~20 ms, but not every frame: a
+thread-chooser probe, a colder cache or another process now and then make one take 40-70 ms.
+With room for one frame only, the frame after such a slow one is replaced by the next before
+the worker is free: dropped though the worker catches up at once. ``depth`` frames (2: one
+more than the slot) absorb one slow frame; when the worker truly falls behind, the queue
+stays full and the oldest frame is pushed out, so no frame waits behind more than
+``depth - 1`` others (latency stays bounded). A frame pushed out unprocessed is a drop.
+"""
+from collections import deque
+
+
+class FrameQueue:
+    def __init__(self, depth=2):
+        if int(depth) < 1:
+            raise ValueError(f"frame queue depth {depth!r}: it needs room for one frame at least")
+        self._items = deque()
+        self.depth = int(depth)
+
+    def put(self, item):
+        """Queue ``item``; returns the frame it pushed out (a drop) or None."""
+        self._items.append(item)
+        return self._items.popleft() if len(self._items) > self.depth else None
+
+    def take(self):
+        """The oldest waiting frame, or None."""
+        return self._items.popleft() if self._items else None
+
+    def clear(self):
+        """Forget the waiting frames (not drops: the node was disabled); returns how many."""
+        n = len(self._items)
+        self._items.clear()
+        return n
+
+    def __len__(self):
+        return len(self._items)

@@ -1,0 +1,35 @@
+"""core.frame_queue.FrameQueue: the frames waiting for the skeletal model's worker."""
+import pytest
+
+from peppertrace.core.frame_queue import FrameQueue
+
+
+def test_one_slow_frame_is_absorbed_without_a_drop():
+    """The worker is busy while two frames arrive: both wait, the oldest is taken first."""
+    q = FrameQueue(2)
+    assert q.put("a") is None and q.put("b") is None
+    assert q.take() == "a" and q.take() == "b" and q.take() is None
+
+
+def test_a_worker_that_falls_behind_drops_the_oldest():
+    q = FrameQueue(2)
+    dropped = [q.put(f) for f in "abcde"]
+    assert dropped == [None, None, "a", "b", "c"]
+    assert len(q) == 2 and q.take() == "d"
+
+
+def test_depth_one_is_the_newest_frame_slot():
+    q = FrameQueue(1)
+    assert q.put("a") is None and q.put("b") == "a" and q.take() == "b"
+
+
+def test_clear_forgets_without_dropping():
+    q = FrameQueue(3)
+    for f in "ab":
+        q.put(f)
+    assert q.clear() == 2 and len(q) == 0 and q.take() is None
+
+
+def test_a_queue_without_room_is_refused():
+    with pytest.raises(ValueError, match="room for one frame"):
+        FrameQueue(0)
