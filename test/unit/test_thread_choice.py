@@ -163,3 +163,25 @@ def test_two_threads_getting_faster_never_probe_one():
     checks = ch.checks
     used = feed(ch, clock, {1: 0.5 * IDLE[1], 2: 0.5 * IDLE[2]}, 2000)
     assert 1 not in used and ch.checks == checks
+
+
+def test_a_probe_clearly_slower_three_frames_in_a_row_ends_as_measured():
+    """Busy cores where two threads are 1.8x one thread's time: not hopeless (2.5x) on any
+    frame, but three in a row over 1.5x cannot win the median. The probe ends after three
+    frames, counts as a measurement (no retry without a drift) and its frames are charged
+    to the probe budget."""
+    ch, clock = chooser(probe_budget=0.02)
+    slow = {1: 0.050, 2: 0.090}
+    used = feed(ch, clock, slow, 12 + 3)
+    assert used[12:] == [2, 2, 2] and ch.current == 1 and ch.kept == 1
+    assert ch.measured[2] == pytest.approx(0.090) and not ch.measuring
+    used = feed(ch, clock, slow, 3000)
+    assert 2 not in used and ch.checks == 1
+
+
+def test_a_probe_with_one_slow_frame_goes_on():
+    """One frame over 1.5x (a time slice lost) among faster ones does not end the probe."""
+    ch, clock = chooser()
+    times = iter([0.038] * 12 + [0.080, 0.022, 0.080] + [0.022] * 40)
+    used = feed(ch, clock, lambda n: next(times), 50)
+    assert ch.kept == 2 and used[-10:] == [2] * 10

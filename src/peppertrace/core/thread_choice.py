@@ -18,11 +18,12 @@ machine runs at the moment, so it is measured, never guessed from the load:
   pays nothing;
 - a probe of another count gives up at its first frame slower than ``give_up`` times the
   best median so far (twice that for the ``settle`` frames), so a hopeless probe on busy
-  cores costs one frame. A probe that gave up is tried again later without a drift (one
+  cores costs one frame; three frames in a row slower than ``slower`` times it end the
+  probe as measured (it cannot win the median). A probe that gave up is tried again later without a drift (one
   spike must not rule a count out for good); checks that change nothing come ever more
   rarely (``recheck_s``: the first and the longest gap), and never so often that lost
-  probes take more than ``probe_budget`` of the time (one hopeless two-thread frame on busy
-  cores can take a second: 30 frames dropped).
+  probes (all their frames) take more than ``probe_budget`` of the time (one hopeless
+  two-thread frame on busy cores can take a second: 30 frames dropped).
 
 Nothing here times anything: the caller reports each frame's seconds (``observe``) and
 switches to ``current`` when it changes. Pure logic, tested with synthetic timings.
@@ -33,12 +34,15 @@ from statistics import median
 
 class ThreadChooser:
     def __init__(self, candidates=(1, 2), window=10, settle=2, drift=0.3, give_up=2.5,
-                 margin=0.03, recheck_s=(2.0, 60.0), probe_budget=0.02, clock=time.monotonic):
+                 margin=0.03, slower=1.5, recheck_s=(2.0, 60.0), probe_budget=0.02,
+                 clock=time.monotonic):
         self.candidates = tuple(sorted({int(n) for n in candidates if int(n) >= 1}))
         if not self.candidates:
             raise ValueError("ThreadChooser needs at least one thread count >= 1")
         self.window, self.settle = int(window), int(settle)
-        self.drift, self.give_up, self.margin = drift, give_up, margin
+        self.drift, self.give_up, self.margin, self.slower = drift, give_up, margin, slower
+        self._probe_s = 0.0          # seconds of the running probe's frames so far
+        self._slow = []              # its latest frames in a row over ``slower`` times the best
         self._gap_min, self._gap_max = recheck_s
         self._gap = self._gap_min
         self.probe_budget = probe_budget
@@ -67,8 +71,19 @@ class ThreadChooser:
         # The frames right after a switch run colder: they give up only when far slower
         # still, or one slow first frame would lose a count that is faster on the rest.
         give_up = self.give_up * (2.0 if self._skip > 0 else 1.0)
-        if self.measuring and self.measured and seconds > give_up * min(self.measured.values()):
-            return self._decide(lost=self.current, cost=seconds)   # hopeless: stop at once
+        probing = self.measuring and self.measured
+        if probing:
+            best = min(self.measured.values())
+            self._probe_s += seconds
+            self._slow = self._slow + [seconds] if seconds > self.slower * best else []
+            if seconds > give_up * best:   # hopeless: stop at once (the whole probe charged)
+                return self._decide(lost=self.current, cost=self._probe_s)
+            if len(self._slow) >= 3:
+                # Clearly slower three frames in a row: it cannot win the median, and each
+                # more frame costs. Measured, not lost to a spike: no retry without a drift.
+                self.measured[self.current] = median(self._slow)
+                self._queue = []
+                return self._decide(cost=self._probe_s)
         if self._skip > 0:
             self._skip -= 1
             return self.current
@@ -124,6 +139,7 @@ class ThreadChooser:
         return self.current if best == self.current else self._switch(best)
 
     def _switch(self, threads):
+        self._probe_s, self._slow = 0.0, []
         self.current = threads
         self.switches += 1
         self._skip = self.settle
