@@ -345,8 +345,10 @@ def main(argv=None):
     os.environ.setdefault("GLOG_minloglevel", "2")
     rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds, bgr=args.bgr,
                        models=args.models)
-    from peppertrace.bench.__main__ import print_rows
-    print_rows(rows)
+    # As a table (bench.__main__), not as the rows a parent reads (_child.print_rows above):
+    # a local import of the same name made the --rows branch fail with UnboundLocalError.
+    from peppertrace.bench.__main__ import print_rows as print_table
+    print_table(rows)
     return 0
 
 
