@@ -10,9 +10,10 @@ this process may run on: oversubscribing a core made the heavy model 30x slower.
 
 The thread count is fixed when a graph starts (the tasks API's PoseLandmarker takes none
 either: another count means another graph or landmarker). So the live node builds one graph
-per count at start (building one mid-stream stalls a frame by ~1 s), and a switch costs only
-the restart of tracking (one frame with the person detector); core.thread_choice decides
-from measured frame times which count runs.
+per count at start (building one mid-stream stalls a frame by ~1 s) and sends the first
+frame through each; a switch changes the graph in use, which resumes its own tracking
+(PoseEstimator.process says why not a restart); core.thread_choice decides from measured
+frame times which count runs.
 
 Colour conversion uses ``cv2.cvtColor``: a reversed view (``bgr[..., ::-1]``) is accepted
 by MediaPipe but costs a hidden ~9 ms copy a frame at 1280x720.
