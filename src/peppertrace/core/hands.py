@@ -7,16 +7,20 @@ open hand is long and its fingers splay; a fist is short: the openness is the ha
 (the mean of wrist->pinky, wrist->index and wrist->thumb) against the forearm's, mapped
 linearly from CLOSED_RATIO (0) to OPEN_RATIO (1).
 
-Where MediaPipe Hands' 21 landmarks of a hand are at hand (a separate model the caller runs;
-mediapipe 0.10.21 ships it, offline), `openness_from_hand21` reads the fingers themselves:
-each fingertip's distance from the wrist against its knuckle's. It costs about as much as Pose
-itself (Pose2Sim sample, 1080x1920, tracking mode, one thread: 0.75x and 1.2x Pose full's
-time in two runs) and finds only about 30% of the hands there (small hands): `make bench`
-(bench/hands.py) measures it, so it is the caller's choice, not the default.
+Where MediaPipe Hands' 21 landmarks of a hand are at hand (io.hand_crop runs its landmark
+model on a crop around each hand Pose found; mediapipe 0.10.21 ships it, offline),
+`openness_from_hand21` reads the fingers themselves: each fingertip's distance from the wrist
+against its knuckle's. Full-frame MediaPipe Hands finds only about 30% of the small hands of
+the Pose2Sim views; the wrist crops find about 70% (`make bench`, bench/hands.py, which also
+measures the cost against Pose).
 
 `HandOpenness` turns either into a command without flicker: a backlash of HYSTERESIS (the
 output moves only once the raw value has moved that far past it), and None while the hand
-cannot be seen (missing or less visible than `min_visibility`, or a degenerate hand).
+cannot be seen (missing or less visible than `min_visibility`, or a degenerate hand). A hand
+the crop stage read holds that reading for up to HOLD_FRAMES frames in which it has no new
+one (not its turn, or the model missed it) before falling back to the Pose points: the two
+read on different scales (a relaxed hand: about 0.5 from its fingers, near 1 from Pose's
+points), and switching between them every other frame would be flicker.
 """
 import math
 
@@ -38,6 +42,8 @@ _ROWS = {"L": (L_ELBOW, L_WRIST, L_PINKY, L_INDEX, L_THUMB),
 CLOSED_RATIO, OPEN_RATIO = 0.10, 0.22
 # Output backlash: a still hand's jitter stays inside it.
 HYSTERESIS = 0.15
+# Frames a crop stage reading is held without a new one (1 s at 15 Hz).
+HOLD_FRAMES = 15
 MIN_HAND_VISIBILITY = 0.5
 HAND_RANGE = OTHER_JOINT_LIMITS["LHand"]
 
@@ -105,38 +111,50 @@ class HandOpenness:
 
     `update(points, visibility=None, hand21=None)`: (33, 3) Pose landmarks (as the arms'
     retargeting takes them) and their visibility; `hand21`, MediaPipe Hands' landmarks of this
-    hand where the caller has them, wins over the Pose guess. Returns the openness inside
-    Pepper's LHand/RHand range, or None while the hand is not visible (the caller holds the
-    last command). After a gap the hand starts afresh from its raw value.
+    hand where the caller has them, wins over the Pose guess, and is held for `hold_frames`
+    frames without one while Pose still sees the hand. Returns the openness inside Pepper's
+    LHand/RHand range, or None while the hand is not visible (the caller holds the last
+    command). After a gap the hand starts afresh from its raw value.
     """
 
-    def __init__(self, side, hysteresis=HYSTERESIS, min_visibility=MIN_HAND_VISIBILITY):
+    def __init__(self, side, hysteresis=HYSTERESIS, min_visibility=MIN_HAND_VISIBILITY,
+                 hold_frames=HOLD_FRAMES):
         side = str(side)[:1].upper()
         if side not in _ROWS:
             raise ValueError(f"side {side!r} is neither 'L' nor 'R'")
         self.side = side
         self.hysteresis = float(hysteresis)
         self.min_visibility = float(min_visibility)
-        self._state = None
+        self.hold_frames = int(hold_frames)
+        self.reset()
 
     def reset(self):
         self._state = None
+        self._held = None     # the last crop stage reading, and frames since it
+        self._age = 0
 
     def update(self, points, visibility=None, hand21=None):
-        raw = openness_from_hand21(hand21) if hand21 is not None else None
-        if raw is None:
-            raw = openness_from_pose(points, self.side, visibility, self.min_visibility)
-        return self.from_raw(raw)
+        return self.update_rows(landmark_rows(points), visibility_list(visibility), hand21)
 
-    def update_rows(self, rows, vis=None):
+    def update_rows(self, rows, vis=None, hand21=None):
         """`update` on landmarks already as a list of [x, y, z] float lists and visibility as
         a list of floats (or None): one conversion per frame shared by both hands."""
-        return self.from_raw(_openness(rows, _ROWS[self.side], vis, self.min_visibility))
+        raw = openness_from_hand21(hand21) if hand21 is not None else None
+        if raw is not None:
+            self._held, self._age = raw, 0
+            return self.from_raw(raw)
+        raw = _openness(rows, _ROWS[self.side], vis, self.min_visibility)
+        if raw is None or self._held is None or self._age >= self.hold_frames:
+            self._held = None
+        else:
+            self._age += 1
+            raw = self._held
+        return self.from_raw(raw)
 
     def from_raw(self, raw):
         """The command for one frame's raw openness (None: the hand is not seen)."""
         if raw is None:
-            self._state = None
+            self._state = self._held = None
             return None
         b = self.hysteresis
         # Stretched so that the backlash still reaches fully open and fully closed.

@@ -114,11 +114,12 @@ def hold_hidden_arms(points, in_view):
 class HeadHands:
     """The seam for the head and the hands: one frame's landmarks -> per part its values.
 
-    `__call__(points, wanted, visibility=None)` returns {"head": (HeadYaw, HeadPitch) or
-    None, "left_hand": (LHand,) or None, "right_hand": (RHand,) or None} for the parts in
-    `wanted`; None when the part cannot be seen. `head` and `hands` compute them, each
+    `__call__(points, wanted, visibility=None, hand21=None)` returns {"head": (HeadYaw,
+    HeadPitch) or None, "left_hand": (LHand,) or None, "right_hand": (RHand,) or None} for the
+    parts in `wanted`; None when the part cannot be seen. `head` and `hands` compute them, each
     `f(points, visibility) -> values or None` (hands: -> {"left_hand": .., "right_hand":
-    ..}); without one, its parts are always None, so nothing is sent for them.
+    ..}; given `hand21`, the crop stage's hand landmarks, also `hand21=`); without one, its
+    parts are always None, so nothing is sent for them.
     `default_head_hands()` wires core.head and core.hands in.
     """
 
@@ -131,29 +132,29 @@ class HeadHands:
             if hasattr(f, "reset"):
                 f.reset()
 
-    def __call__(self, points, wanted, visibility=None):
+    def __call__(self, points, wanted, visibility=None, hand21=None):
         if points is None:
             return {g: None for g in EXTRA_GROUPS}
-        return self._parts(self.head, self.hands, (points, visibility), wanted)
+        return self._parts(self.head, self.hands, (points, visibility), wanted, hand21)
 
-    def from_rows(self, rows, wanted, vis=None):
+    def from_rows(self, rows, wanted, vis=None, hand21=None):
         """`__call__` on a frame already converted (landmark_rows, visibility_list): the
         default parts take it as it is; others get it back as arrays."""
         if rows is None:
             return {g: None for g in EXTRA_GROUPS}
         fast = [getattr(f, "from_rows", None) for f in (self.head, self.hands)]
         if all(f is not None or g is None for f, g in zip(fast, (self.head, self.hands))):
-            return self._parts(*fast, (rows, vis), wanted)
+            return self._parts(*fast, (rows, vis), wanted, hand21)
         args = (np.array(rows, dtype=float), None if vis is None else np.array(vis, float))
-        return self._parts(self.head, self.hands, args, wanted)
+        return self._parts(self.head, self.hands, args, wanted, hand21)
 
     @staticmethod
-    def _parts(head, hands, args, wanted):
+    def _parts(head, hands, args, wanted, hand21=None):
         out = {g: None for g in EXTRA_GROUPS}
         if head is not None and "head" in wanted:
             out["head"] = head(*args)
         if hands is not None and ("left_hand" in wanted or "right_hand" in wanted):
-            both = hands(*args) or {}
+            both = (hands(*args) if hand21 is None else hands(*args, hand21=hand21)) or {}
             for g in ("left_hand", "right_hand"):
                 if g in wanted:
                     out[g] = both.get(g)
@@ -303,9 +304,10 @@ class ImitationPipeline:
         self.extra_safety.reset()
 
     # --- one frame ----------------------------------------------------------------------------
-    def step(self, points, t, visibility=None):
+    def step(self, points, t, visibility=None, hand21=None):
         """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s), with
-        MediaPipe's visibility (33,) where known (the head and hands use it)."""
+        MediaPipe's visibility (33,) where known (the head and hands use it), and the crop
+        stage's hand landmarks where it ran (HeadHands)."""
         tracked = {g: False for g in GROUP_NAMES}
         rows = None if points is None else landmark_rows(points)
         view = _arms_in_view_rows(rows)
@@ -320,21 +322,21 @@ class ImitationPipeline:
                     for i in GROUP_INDEX[g]:
                         held[i] = arm_command[i]
                     tracked[g] = True
-        self._extras(points, rows, t, tracked, visibility)
+        self._extras(points, rows, t, tracked, visibility, hand21)
         for g, on in tracked.items():
             self.group_counts[g] += on
         command = np.array(held) if any(tracked.values()) else None
         return ImitationStep(command, tracked, arm_step)
 
-    def _extras(self, points, rows, t, tracked, visibility):
+    def _extras(self, points, rows, t, tracked, visibility, hand21=None):
         wanted = self._extra_wanted
         if not wanted or points is None:
             return
         seam = self.head_hands
         if hasattr(seam, "from_rows"):
-            values = seam.from_rows(rows, wanted, visibility_list(visibility))
+            values = seam.from_rows(rows, wanted, visibility_list(visibility), hand21)
         else:
-            values = seam(points, wanted, visibility)
+            values = seam(points, wanted, visibility, *([hand21] if hand21 else []))
         base = _BASE
         x = self.held[base:]
         seen = []

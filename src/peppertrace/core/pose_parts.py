@@ -25,7 +25,9 @@ class PoseHead:
 
 class PoseHands:
     """Both hands' openness from the Pose landmarks (core.hands.HandOpenness, hysteresis
-    included), as the HeadHands seam calls it."""
+    included), as the HeadHands seam calls it; `hand21` ({"left_hand": (21, 3) or None,
+    "right_hand": ...}, io.hand_crop's answer) gives a hand's MediaPipe Hands landmarks,
+    which win over the Pose points."""
 
     def __init__(self):
         self.sides = {"left_hand": HandOpenness("L"), "right_hand": HandOpenness("R")}
@@ -34,13 +36,14 @@ class PoseHands:
         for hand in self.sides.values():
             hand.reset()
 
-    def __call__(self, points, visibility=None):
-        return self.from_rows(landmark_rows(points), visibility_list(visibility))
+    def __call__(self, points, visibility=None, hand21=None):
+        return self.from_rows(landmark_rows(points), visibility_list(visibility), hand21)
 
-    def from_rows(self, rows, vis=None):
+    def from_rows(self, rows, vis=None, hand21=None):
         """`__call__` on landmark_rows / visibility_list (one conversion for both hands)."""
         out = {}
+        hand21 = hand21 or {}
         for g, hand in self.sides.items():
-            v = hand.update_rows(rows, vis)
+            v = hand.update_rows(rows, vis, hand21.get(g))
             out[g] = None if v is None else (v,)
         return out
