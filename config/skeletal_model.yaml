@@ -31,6 +31,9 @@ start_enabled: false          # the statechart's Demonstrating state enables it
 sync_slop: 0.05               # s between a colour and a depth stamp of one pair
 model: full                   # lite, full or heavy
 inference_threads: null       # null: every usable core, or one when measured faster
+hand_crops: true              # hands' openness from MediaPipe's hand model on wrist crops
+hand_crop_every: 4            # each hand read once in this many frames (hands take turns)
+hand_model: full              # lite or full
 min_detection_confidence: 0.5
 min_tracking_confidence: 0.5
 min_visibility: 0.5

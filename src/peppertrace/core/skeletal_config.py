@@ -91,6 +91,16 @@ SCHEMA = {
                           "while one is measured faster (live node: README, Speed of the live "
                           "skeletal model; offline uses every usable core)",
                           _threads_check),
+    "hand_crops": (bool, True,
+                   "read each hand's openness from MediaPipe's hand landmark model on a crop "
+                   "around the hand Pose found (a second model: about 0.3x Pose full's time "
+                   "at hand_crop_every 4, `make bench`); false: from Pose's four hand points "
+                   "only (free, but they barely follow the fingers)"),
+    "hand_crop_every": (int, 4, "each hand's crop is read once in this many frames, the two "
+                        "hands taking turns (1: both every frame); the openness holds between",
+                        positive),
+    "hand_model": (str, "full", "MediaPipe hand landmark model of the crops: lite or full",
+                   one_of("lite", "full")),
     "min_detection_confidence": (float, 0.5, "MediaPipe person detection threshold",
                                  lambda v: None if 0 <= v <= 1 else "must be in [0, 1]"),
     "min_tracking_confidence": (float, 0.5, "MediaPipe tracking threshold",

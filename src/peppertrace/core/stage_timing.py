@@ -5,23 +5,24 @@ Stages, in seconds per frame (the node measures them, this only keeps and sums t
 transport (camera stamp -> our callback: the same clock only), receive (CPU of the threads
 receiving the colour and depth messages: socket, buffers, deserialising), wait (callback ->
 worker: queueing, no work), decode (the message's pixels as arrays: views), convert (colours
-for MediaPipe), inference (MediaPipe), lift (its landmarks to 3D points), arms (retargeting,
+for MediaPipe), inference (MediaPipe), hands (the hand landmark model on the wrist crops: a
+second model, reported beside inference), lift (its landmarks to 3D points), arms (retargeting,
 filter, safety), rest (the pipeline's own bookkeeping), publish (CPU time of sending events
 and commands), feed (CPU time of drawing, encoding and publishing the skeleton image, charged
 to the next frame processed) and frame (callback -> done). CPU time rather than wall time
 where another thread does the work: on a busy machine its wall time is mostly waiting.
 
 Overhead is the work done for a frame outside inference: every stage but transport, wait,
-inference and frame. Target: under 10% of inference.
+inference, hands and frame. Target: under 10% of inference.
 """
 import threading
 from collections import deque
 
 import numpy as np
 
-STAGES = ("transport", "receive", "wait", "decode", "convert", "inference", "lift", "arms",
-          "rest", "publish", "feed", "frame")
-NOT_OVERHEAD = ("transport", "wait", "inference", "frame")
+STAGES = ("transport", "receive", "wait", "decode", "convert", "inference", "hands", "lift",
+          "arms", "rest", "publish", "feed", "frame")
+NOT_OVERHEAD = ("transport", "wait", "inference", "hands", "frame")
 OVERHEAD = tuple(s for s in STAGES if s not in NOT_OVERHEAD)
 OVERHEAD_TARGET = 0.10
 

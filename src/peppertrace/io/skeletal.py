@@ -37,9 +37,10 @@ def visible_arms(result, min_visibility):
 class SkeletalPipeline:
     """MediaPipe + lifting + ImitationPipeline, configured by a checked skeletal config dict."""
 
-    # convert: colours for MediaPipe; inference: MediaPipe; lift: its landmarks to 3D points;
-    # arms: retargeting, filter and safety of every part (ImitationPipeline.step).
-    STAGES = ("convert", "inference", "lift", "arms")
+    # convert: colours for MediaPipe; inference: MediaPipe; hands: the hand landmark model on
+    # the wrist crops (io.hand_crop; 0 when hand_crops is off); lift: its landmarks to 3D
+    # points; arms: retargeting, filter and safety of every part (ImitationPipeline.step).
+    STAGES = ("convert", "inference", "hands", "lift", "arms")
 
     def __init__(self, cfg, estimator=None, adaptive_threads=False, warn=None):
         self.cfg = cfg
@@ -52,6 +53,7 @@ class SkeletalPipeline:
             min_detection_confidence=cfg["min_detection_confidence"],
             min_tracking_confidence=cfg["min_tracking_confidence"],
             adaptive=adaptive_threads and cfg["inference_threads"] is None)
+        self.hand_crops = _hand_stage(cfg)
         self.filter_name = cfg["filter"]
         self.arms = None
         self.rate_hz = None
@@ -76,6 +78,8 @@ class SkeletalPipeline:
         self.rate_hz = rate_hz
         self.pose = pose
         self.arms = None
+        if self.hand_crops is not None:
+            self.hand_crops.reset()
 
     def filter_names(self):
         return (self.arms or self._probe()).filter_names()
@@ -115,6 +119,10 @@ class SkeletalPipeline:
         convert, inference = (0.0, 0.0) if problem else (self.estimator.last_convert_s,
                                                          self.estimator.last_s)
         self.last_inference_s = inference
+        hand21, t_hands = None, t1
+        if self.hand_crops is not None and pose is not None:
+            hand21 = self.hand_crops.process(bgr, order, pose)
+            t_hands = time.perf_counter()
         points = None
         if pose is not None:
             if depth is None:
@@ -130,12 +138,24 @@ class SkeletalPipeline:
                     # Only then is the whole-image check worth its time.
                     problem = depth_problem(depth, bgr.shape)
         t2 = time.perf_counter()
-        step = arms.step(points, t, None if pose is None else pose.visibility)
+        step = arms.step(points, t, None if pose is None else pose.visibility, hand21)
         # lift: also MediaPipe's landmarks unpacked into arrays (PoseEstimator, outside last_s)
         self.last_stages = {"convert": convert, "inference": inference,
-                            "lift": t2 - t1 + max(0.0, t1 - t0 - convert - inference),
+                            "hands": t_hands - t1,
+                            "lift": t2 - t_hands + max(0.0, t1 - t0 - convert - inference),
                             "arms": time.perf_counter() - t2}
         return FrameResult(pose, points, mode, step, problem)
 
     def close(self):
         self.estimator.close()
+        if self.hand_crops is not None:
+            self.hand_crops.close()
+
+
+def _hand_stage(cfg):
+    """The wrist-crop hand stage the config asks for (io.hand_crop), or None: off, or the
+    hands not imitated."""
+    if not cfg.get("hand_crops") or not cfg["imitate"].get("hands", True):
+        return None
+    from peppertrace.io.hand_crop import HandCropStage
+    return HandCropStage(cfg["hand_model"], cfg["hand_crop_every"], cfg["min_visibility"])
