@@ -6,8 +6,11 @@ Frames: the sample video (a real person, portrait 1080x1920) letterboxed to 640x
 
 - ``mediapipe_fps``: PoseEstimator.process alone on the frames;
 - ``pipeline_fps``: SkeletalPipeline.process (the function the node runs: MediaPipe, depth
-  lifting, retargeting, filter, safety) on the same frames, and the ratio (target >= 0.9);
-- ``pipeline_latency_p50/p95``: per-frame time from frame to command without queueing.
+  lifting, retargeting, filter, safety) on the same frames, and the ratio (target >= 0.9),
+  with the wrist-crop hand model off: that ratio is the pipeline's own work;
+- ``pipeline_latency_p50/p95``: per-frame time from frame to command without queueing;
+- ``pipeline_with_hand_crops/mediapipe``: the same pipeline as configured by default (the
+  hand landmark model on wrist crops, a second model: io.hand_crop, bench/hands.py).
 """
 import json
 import sys
@@ -83,12 +86,15 @@ def _pipeline_bench(frames=60, models=None):
             with PoseEstimator(model, cfg["inference_threads"]) as est:
                 threads = est.threads
                 mp_t = _time_each(lambda i, f: est.process(f), imgs)
-            pipe = SkeletalPipeline(cfg)
-            pipe.reset(30.0)
-            tracked = []
-            pl_t = _time_each(lambda i, f: tracked.append(
-                pipe.process(f, i / 30.0, depth, 0.001, intr).tracked), imgs)
-            pipe.close()
+            times = {}
+            for crops in (False, True):
+                pipe = SkeletalPipeline({**cfg, "hand_crops": crops})
+                pipe.reset(30.0)
+                tracked = []
+                times[crops] = _time_each(lambda i, f: tracked.append(
+                    pipe.process(f, i / 30.0, depth, 0.001, intr).tracked), imgs)
+                pipe.close()
+            pl_t = times[False]
             mp_fps, pl_fps = 1 / np.mean(mp_t), 1 / np.mean(pl_t)
             name = f"skeletal {model} {tag} ({threads} threads)"
             rows += [
@@ -101,6 +107,8 @@ def _pipeline_bench(frames=60, models=None):
                 (f"{name} pipeline_latency_p95", round(1000 * np.percentile(pl_t, 95), 1), "ms",
                  "< 45" if model == "full" else None),
                 (f"{name} tracked", round(float(np.mean(tracked)), 3), "fraction", None),
+                (f"{name} pipeline_with_hand_crops/mediapipe",
+                 round(float(np.mean(mp_t) / np.mean(times[True])), 3), "ratio", None),
             ]
     return rows
 
