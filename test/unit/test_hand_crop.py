@@ -148,6 +148,7 @@ def test_missing_hand_holds_then_falls_back_to_pose_points(landmarker, pose):
     cx, cy, side, _, _ = hand_square(res.pixels, res.visibility, "right_hand")
     cv2.circle(painted, (int(cx), int(cy)), int(side * 0.75), (128, 128, 128), -1)
     assert stage.process(painted, "bgr", res)["right_hand"] is None
+    assert stage.variant["right_hand"] == 1      # its next read: cut the next way
     pts, vis = _world(res), res.visibility
     hand = HandOpenness("R", hold_frames=3)
     gripped = hand.update(pts, vis, hand21=h21)

@@ -11,7 +11,8 @@ each, tracking mode, one thread each, every model on the same frames in one run)
   by default (hand_model, hand_crop_every).
 
 Found share: of the hands Pose sees (wrist, index and pinky visible), the share each finds
-(full-frame Hands: its hand count, up to Pose's, a frame). Cost: ms a frame (median; the crop
+(full-frame Hands: its hand count, up to Pose's, a frame); for the default stage, the share
+of its reads that found the hand (a miss is cut another way at the hand's next read). Cost: ms a frame (median; the crop
 stages' mean, as most frames read one hand or none at hand_crop_every > 1) against Pose
 full's median in the same run. The robot's hands take the crop stage's reading where the config's
 hand_crops is on (its default: config/skeletal_model.yaml).
@@ -85,7 +86,8 @@ def bench_hands_cost():
     model = skeletal_config.SCHEMA["hand_model"][1]
     pose_s, hand_s = [], []
     crop_s = {"full": [], "lite": [], "default": []}
-    tally = dict.fromkeys(("visible", "full_frame", "full", "lite"), 0)
+    tally = dict.fromkeys(("visible", "full_frame", "full", "lite", "default_found",
+                           "default_tried"), 0)
     openness = []
     for view in VIEWS:
         stages = {"full": HandCropStage("full", every=1), "lite": HandCropStage("lite", every=1),
@@ -95,11 +97,14 @@ def bench_hands_cost():
                                           model_complexity=1) as hands:
                 _view(view, stages, hands, pose_s, hand_s, crop_s, tally, openness)
         finally:
+            tally["default_found"] += stages["default"].counts["found"]
+            tally["default_tried"] += stages["default"].counts["tried"]
             for stage in stages.values():
                 stage.close()
     pose_ms = 1000 * float(np.median(pose_s))
     hand_ms = 1000 * float(np.median(hand_s))
     crop_ms = {name: 1000 * float(np.mean(v)) for name, v in crop_s.items()}
+    default_found, default_tried = tally["default_found"], tally["default_tried"]
     seen = max(tally["visible"], 1)
     p10, p50, p90 = np.percentile(openness, [10, 50, 90]) if openness else (np.nan,) * 3
     return [("hands.mediapipe_pose_full_ms", pose_ms, "ms", None),
@@ -108,6 +113,8 @@ def bench_hands_cost():
             ("hands.full_frame_hands_found_share", tally["full_frame"] / seen, "share", None),
             ("hands.wrist_crop_full_found_share", tally["full"] / seen, "share", ">= 0.6"),
             ("hands.wrist_crop_lite_found_share", tally["lite"] / seen, "share", None),
+            (f"hands.wrist_crop_{model}_every_{every}_found_share_of_reads",
+             default_found / max(default_tried, 1), "share", ">= 0.6"),
             ("hands.wrist_crop_full_every_frame_ms", crop_ms["full"], "ms", None),
             ("hands.wrist_crop_full_every_frame_to_pose_ratio", crop_ms["full"] / pose_ms,
              "ratio", None),

@@ -8,11 +8,14 @@ around the hand, turned so that the fingers point up (as MediaPipe's hand landma
 trained: its crops come from a palm detection rotated wrist-to-knuckles upright), and
 `crop_matrix` into the affine map cv2.warpAffine cuts it with; io.hand_crop runs the model.
 
-Size: the larger of HAND_SCALE times the hand's own extent in Pose (wrist to the knuckles'
-middle, or index to pinky) and FOREARM_SCALE times the forearm (Pose's hand points are short
+Size: the larger of a hand scale times the hand's own extent in Pose (wrist to the knuckles'
+middle, or index to pinky) and a forearm scale times the forearm (Pose's hand points are short
 and noisy; the forearm is a steadier scale, and a hand is about 0.75 of it). Centre: from the
-wrist toward the fingers by CENTRE_SHIFT of the size. Chosen on the four Pose2Sim views
-(bench/hands.py): 2.7/1.0/0.35 found 70% of the visible hands, a tighter 2.7/0.8/0.30 69%.
+wrist toward the fingers by a shift of the size. CROP_VARIANTS holds (hand scale, forearm
+scale, shift) triples: on the four Pose2Sim views (every other frame, both hands; the hand
+model full) the first alone found 69% of the hands Pose sees, the others 65%, 59%, 59%, but
+the first or the second 76% and any of the four 84%: each misses different hands. So a hand
+the model missed is cut the next variant's way at its next read (io.hand_crop), at no cost.
 """
 import math
 
@@ -20,7 +23,7 @@ import numpy as np
 
 from .landmarks import L_ELBOW, L_INDEX, L_PINKY, L_WRIST, R_ELBOW, R_INDEX, R_PINKY, R_WRIST
 
-HAND_SCALE, FOREARM_SCALE, CENTRE_SHIFT = 2.7, 1.0, 0.35
+CROP_VARIANTS = ((2.7, 1.0, 0.35), (2.2, 0.75, 0.3), (3.5, 1.4, 0.3), (2.7, 1.0, 0.1))
 # The hand landmark model's input side (pixels): the crop is cut at it, so the model does not
 # resize again.
 CROP_SIDE = 224
@@ -32,10 +35,11 @@ _ROWS = {"left_hand": (L_ELBOW, L_WRIST, L_INDEX, L_PINKY),
 HAND_GROUPS = tuple(_ROWS)
 
 
-def hand_square(pixels, visibility, group, min_visibility=0.5):
+def hand_square(pixels, visibility, group, min_visibility=0.5, variant=CROP_VARIANTS[0]):
     """(cx, cy, side, ux, uy) of `group`'s hand ("left_hand"/"right_hand") in pixels, u the unit
-    wrist-to-fingers direction; None when its wrist, index or pinky is less visible than
-    `min_visibility`, not finite, or the square would be under MIN_SIDE_PX."""
+    wrist-to-fingers direction, cut as `variant` (hand scale, forearm scale, shift) says; None
+    when its wrist, index or pinky is less visible than `min_visibility`, not finite, or the
+    square would be under MIN_SIDE_PX."""
     elbow_r, wrist_r, index_r, pinky_r = _ROWS[group]
     vis = np.asarray(visibility, dtype=float)
     if not all(vis[r] >= min_visibility for r in (wrist_r, index_r, pinky_r)):
@@ -54,11 +58,12 @@ def hand_square(pixels, visibility, group, min_visibility=0.5):
         up = fore_vec / forearm
     else:
         return None
-    side = max(HAND_SCALE * max(reach, float(np.hypot(*(index - pinky)))),
-               FOREARM_SCALE * forearm)
+    hand_scale, forearm_scale, shift = variant
+    side = max(hand_scale * max(reach, float(np.hypot(*(index - pinky)))),
+               forearm_scale * forearm)
     if not (math.isfinite(side) and side >= MIN_SIDE_PX):
         return None
-    centre = wrist + up * CENTRE_SHIFT * side
+    centre = wrist + up * shift * side
     return (float(centre[0]), float(centre[1]), side, float(up[0]), float(up[1]))
 
 

@@ -11,7 +11,7 @@ Where MediaPipe Hands' 21 landmarks of a hand are at hand (io.hand_crop runs its
 model on a crop around each hand Pose found; mediapipe 0.10.21 ships it, offline),
 `openness_from_hand21` reads the fingers themselves: each fingertip's distance from the wrist
 against its knuckle's. Full-frame MediaPipe Hands finds only about 30% of the small hands of
-the Pose2Sim views; the wrist crops find about 70% (`make bench`, bench/hands.py, which also
+the Pose2Sim views; the wrist crops find about 72% (`make bench`, bench/hands.py, which also
 measures the cost against Pose).
 
 `HandOpenness` turns either into a command without flicker: a backlash of HYSTERESIS (the

@@ -21,7 +21,8 @@ import time
 import cv2
 import numpy as np
 
-from peppertrace.core.hand_crop import CROP_SIDE, HAND_GROUPS, crop_matrix, hand_square
+from peppertrace.core.hand_crop import (CROP_SIDE, CROP_VARIANTS, HAND_GROUPS, crop_matrix,
+                                        hand_square)
 
 HAND_MODELS = {"lite": 0, "full": 1}
 _GRAPH = """
@@ -97,8 +98,9 @@ class HandCropStage:
 
     `process(image, order, pose)` -> {"left_hand": (21, 3) or None, "right_hand": ...}: None
     where the hand was not read this frame (not visible in Pose, not its turn, or no hand
-    found in its crop). `last_s`: seconds the last frame spent here; `counts`: hands read
-    (tried) and found since the start.
+    found in its crop). A hand missed is cut the next of core.hand_crop.CROP_VARIANTS' ways at
+    its next read; a hand found keeps its way. `last_s`: seconds the last frame spent here;
+    `counts`: hands read (tried) and found since the start.
     """
 
     def __init__(self, model="full", every=1, min_visibility=0.5, landmarker=None):
@@ -108,6 +110,7 @@ class HandCropStage:
         self.frame = 0
         self.last_s = 0.0
         self.counts = {"tried": 0, "found": 0}
+        self.variant = dict.fromkeys(HAND_GROUPS, 0)
 
     def _due(self, i):
         # The two hands take turns, half a period apart.
@@ -120,7 +123,8 @@ class HandCropStage:
             for i, group in enumerate(HAND_GROUPS):
                 if not self._due(i):
                     continue
-                square = hand_square(pose.pixels, pose.visibility, group, self.min_visibility)
+                square = hand_square(pose.pixels, pose.visibility, group, self.min_visibility,
+                                     CROP_VARIANTS[self.variant[group]])
                 if square is None:
                     continue
                 crop = cv2.warpAffine(image, crop_matrix(square), (CROP_SIDE, CROP_SIDE),
@@ -130,13 +134,17 @@ class HandCropStage:
                     crop = cv2.cvtColor(crop, cv2.COLOR_BGR2RGB)
                 out[group] = self.landmarker.landmarks(crop)
                 self.counts["tried"] += 1
-                self.counts["found"] += out[group] is not None
+                if out[group] is not None:
+                    self.counts["found"] += 1
+                else:
+                    self.variant[group] = (self.variant[group] + 1) % len(CROP_VARIANTS)
         self.frame += 1
         self.last_s = time.perf_counter() - t0
         return out
 
     def reset(self):
         self.frame = 0
+        self.variant = dict.fromkeys(HAND_GROUPS, 0)
 
     def close(self):
         self.landmarker.close()
