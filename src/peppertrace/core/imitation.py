@@ -186,6 +186,7 @@ class ExtraSafety:
         """Start again; from `last` (the measured pose of these joints) when known, whose
         first step is then speed-limited over `first_dt` s (one frame period)."""
         self.last = None if last is None else [float(v) for v in last]
+        self.limited = False   # the last command was speed-limited
         self.last_t = None
         self._first_dt = first_dt if last is not None else None
 
@@ -208,8 +209,12 @@ class ExtraSafety:
         if self.last is not None:
             dt = self._first_dt if self.last_t is None else max(float(t) - self.last_t, 0.0)
         if dt is not None:
-            c = [min(max(v, l - s * dt), l + s * dt)
-                 for v, l, s in zip(c, self.last, self.max_step_speed)]
+            limited = [min(max(v, l - s * dt), l + s * dt)
+                       for v, l, s in zip(c, self.last, self.max_step_speed)]
+            self.limited = limited != c
+            c = limited
+        else:
+            self.limited = False
         self.last, self.last_t, self._first_dt = c, float(t), None
         return list(c), clamped
 
@@ -254,13 +259,16 @@ class ImitationPipeline:
         self.head_hands = head_hands if head_hands is not None else default_head_hands()
         self.extra_safety = ExtraSafety(speed_fraction)
         self.group_counts = {g: 0 for g in GROUP_NAMES}
+        self._extra_limited = 0     # frames only the head or hands were speed-limited in
         self._new_extra_filter()
         self._reset_held()
 
     # --- the arm pipeline's interface, kept for its callers ---------------------------------
     @property
     def counts(self):
-        return self.arms.counts
+        """The arm pipeline's counts; speed_limited: frames in which any part was."""
+        return {**self.arms.counts,
+                "speed_limited": self.arms.counts["speed_limited"] + self._extra_limited}
 
     @property
     def notice(self):
@@ -312,6 +320,7 @@ class ImitationPipeline:
         rows = None if points is None else landmark_rows(points)
         view = _arms_in_view_rows(rows)
         want = {g: view[g] and self.enabled[g] for g in ARM_GROUPS}
+        arms_limited = self.arms.counts["speed_limited"]
         arm_step = self.arms.step(hold_hidden_arms(points, want) if any(want.values()) else None,
                                   t)
         held = self.held
@@ -322,13 +331,16 @@ class ImitationPipeline:
                     for i in GROUP_INDEX[g]:
                         held[i] = arm_command[i]
                     tracked[g] = True
-        self._extras(points, rows, t, tracked, visibility, hand21)
+        if self._extras(points, rows, t, tracked, visibility, hand21) and \
+                arms_limited == self.arms.counts["speed_limited"]:
+            self._extra_limited += 1
         for g, on in tracked.items():
             self.group_counts[g] += on
         command = np.array(held) if any(tracked.values()) else None
         return ImitationStep(command, tracked, arm_step)
 
     def _extras(self, points, rows, t, tracked, visibility, hand21=None):
+        """The head's and hands' step; True when their command was speed-limited."""
         wanted = self._extra_wanted
         if not wanted or points is None:
             return
@@ -357,6 +369,7 @@ class ImitationPipeline:
             for i in _EXTRA_INDEX[g]:
                 self.held[base + i] = command[i]
             tracked[g] = True
+        return self.extra_safety.limited
 
 
 def default_head_hands():
