@@ -163,6 +163,8 @@ def test_missing_hand_holds_then_falls_back_to_pose_points(landmarker, pose):
     assert stage.process(ball, "bgr", res._replace(visibility=blind))["right_hand"] is None
     assert stage.counts["tried"] == tried + 1        # the left hand only
     assert hand.update(pts, blind, hand21=None) is None
+    # A crop reading while the frame's landmarks lack the hand (no depth there): not seen.
+    assert hand.update(pts, blind, hand21=h21) is None
 
 
 def test_hands_take_turns_at_a_reduced_rate(landmarker, pose):

@@ -111,8 +111,8 @@ class HandOpenness:
 
     `update(points, visibility=None, hand21=None)`: (33, 3) Pose landmarks (as the arms'
     retargeting takes them) and their visibility; `hand21`, MediaPipe Hands' landmarks of this
-    hand where the caller has them, wins over the Pose guess, and is held for `hold_frames`
-    frames without one while Pose still sees the hand. Returns the openness inside Pepper's
+    hand where the caller has them, wins over the Pose guess while Pose sees the hand, and is
+    held for `hold_frames` frames without one. Returns the openness inside Pepper's
     LHand/RHand range, or None while the hand is not visible (the caller holds the last
     command). After a gap the hand starts afresh from its raw value.
     """
@@ -139,16 +139,19 @@ class HandOpenness:
     def update_rows(self, rows, vis=None, hand21=None):
         """`update` on landmarks already as a list of [x, y, z] float lists and visibility as
         a list of floats (or None): one conversion per frame shared by both hands."""
-        raw = openness_from_hand21(hand21) if hand21 is not None else None
-        if raw is not None:
-            self._held, self._age = raw, 0
-            return self.from_raw(raw)
         raw = _openness(rows, _ROWS[self.side], vis, self.min_visibility)
-        if raw is None or self._held is None or self._age >= self.hold_frames:
-            self._held = None
-        else:
+        if raw is None:
+            # The hand is not in the frame's landmarks (hidden, or no depth there): not seen,
+            # whatever the crop stage read, as the arm it hangs on would not be.
+            return self.from_raw(None)
+        fresh = openness_from_hand21(hand21) if hand21 is not None else None
+        if fresh is not None:
+            self._held, self._age, raw = fresh, 0, fresh
+        elif self._held is not None and self._age < self.hold_frames:
             self._age += 1
             raw = self._held
+        else:
+            self._held = None
         return self.from_raw(raw)
 
     def from_raw(self, raw):
