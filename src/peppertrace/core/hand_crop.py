@@ -15,7 +15,8 @@ wrist toward the fingers by a shift of the size. CROP_VARIANTS holds (hand scale
 scale, shift) triples: on the four Pose2Sim views (every other frame, both hands; the hand
 model full) the first alone found 69% of the hands Pose sees, the others 65%, 59%, 59%, but
 the first or the second 76% and any of the four 84%: each misses different hands. So a hand
-the model missed is cut the next variant's way at its next read (io.hand_crop), at no cost.
+the model missed is cut the next variant's way at its next read (io.hand_crop), at no cost:
+72% of the reads find the hand then (bench/hands.py), against 69% with the first alone.
 """
 import math
 
