@@ -114,11 +114,12 @@ def hold_hidden_arms(points, in_view):
 class HeadHands:
     """The seam for the head and the hands: one frame's landmarks -> per part its values.
 
-    `__call__(points, wanted, visibility=None)` returns {"head": (HeadYaw, HeadPitch) or
-    None, "left_hand": (LHand,) or None, "right_hand": (RHand,) or None} for the parts in
-    `wanted`; None when the part cannot be seen. `head` and `hands` compute them, each
+    `__call__(points, wanted, visibility=None, hand21=None)` returns {"head": (HeadYaw,
+    HeadPitch) or None, "left_hand": (LHand,) or None, "right_hand": (RHand,) or None} for the
+    parts in `wanted`; None when the part cannot be seen. `head` and `hands` compute them, each
     `f(points, visibility) -> values or None` (hands: -> {"left_hand": .., "right_hand":
-    ..}); without one, its parts are always None, so nothing is sent for them.
+    ..}; given `hand21`, the crop stage's hand landmarks, also `hand21=`); without one, its
+    parts are always None, so nothing is sent for them.
     `default_head_hands()` wires core.head and core.hands in.
     """
 
@@ -131,29 +132,29 @@ class HeadHands:
             if hasattr(f, "reset"):
                 f.reset()
 
-    def __call__(self, points, wanted, visibility=None):
+    def __call__(self, points, wanted, visibility=None, hand21=None):
         if points is None:
             return {g: None for g in EXTRA_GROUPS}
-        return self._parts(self.head, self.hands, (points, visibility), wanted)
+        return self._parts(self.head, self.hands, (points, visibility), wanted, hand21)
 
-    def from_rows(self, rows, wanted, vis=None):
+    def from_rows(self, rows, wanted, vis=None, hand21=None):
         """`__call__` on a frame already converted (landmark_rows, visibility_list): the
         default parts take it as it is; others get it back as arrays."""
         if rows is None:
             return {g: None for g in EXTRA_GROUPS}
         fast = [getattr(f, "from_rows", None) for f in (self.head, self.hands)]
         if all(f is not None or g is None for f, g in zip(fast, (self.head, self.hands))):
-            return self._parts(*fast, (rows, vis), wanted)
+            return self._parts(*fast, (rows, vis), wanted, hand21)
         args = (np.array(rows, dtype=float), None if vis is None else np.array(vis, float))
-        return self._parts(self.head, self.hands, args, wanted)
+        return self._parts(self.head, self.hands, args, wanted, hand21)
 
     @staticmethod
-    def _parts(head, hands, args, wanted):
+    def _parts(head, hands, args, wanted, hand21=None):
         out = {g: None for g in EXTRA_GROUPS}
         if head is not None and "head" in wanted:
             out["head"] = head(*args)
         if hands is not None and ("left_hand" in wanted or "right_hand" in wanted):
-            both = hands(*args) or {}
+            both = (hands(*args) if hand21 is None else hands(*args, hand21=hand21)) or {}
             for g in ("left_hand", "right_hand"):
                 if g in wanted:
                     out[g] = both.get(g)
@@ -185,6 +186,7 @@ class ExtraSafety:
         """Start again; from `last` (the measured pose of these joints) when known, whose
         first step is then speed-limited over `first_dt` s (one frame period)."""
         self.last = None if last is None else [float(v) for v in last]
+        self.limited = False   # the last command was speed-limited
         self.last_t = None
         self._first_dt = first_dt if last is not None else None
 
@@ -207,8 +209,12 @@ class ExtraSafety:
         if self.last is not None:
             dt = self._first_dt if self.last_t is None else max(float(t) - self.last_t, 0.0)
         if dt is not None:
-            c = [min(max(v, l - s * dt), l + s * dt)
-                 for v, l, s in zip(c, self.last, self.max_step_speed)]
+            limited = [min(max(v, l - s * dt), l + s * dt)
+                       for v, l, s in zip(c, self.last, self.max_step_speed)]
+            self.limited = limited != c
+            c = limited
+        else:
+            self.limited = False
         self.last, self.last_t, self._first_dt = c, float(t), None
         return list(c), clamped
 
@@ -253,13 +259,16 @@ class ImitationPipeline:
         self.head_hands = head_hands if head_hands is not None else default_head_hands()
         self.extra_safety = ExtraSafety(speed_fraction)
         self.group_counts = {g: 0 for g in GROUP_NAMES}
+        self._extra_limited = 0     # frames only the head or hands were speed-limited in
         self._new_extra_filter()
         self._reset_held()
 
     # --- the arm pipeline's interface, kept for its callers ---------------------------------
     @property
     def counts(self):
-        return self.arms.counts
+        """The arm pipeline's counts; speed_limited: frames in which any part was."""
+        return {**self.arms.counts,
+                "speed_limited": self.arms.counts["speed_limited"] + self._extra_limited}
 
     @property
     def notice(self):
@@ -303,13 +312,15 @@ class ImitationPipeline:
         self.extra_safety.reset()
 
     # --- one frame ----------------------------------------------------------------------------
-    def step(self, points, t, visibility=None):
+    def step(self, points, t, visibility=None, hand21=None):
         """One frame: (33, 3) landmarks (NaN rows missing) or None, at time t (s), with
-        MediaPipe's visibility (33,) where known (the head and hands use it)."""
+        MediaPipe's visibility (33,) where known (the head and hands use it), and the crop
+        stage's hand landmarks where it ran (HeadHands)."""
         tracked = {g: False for g in GROUP_NAMES}
         rows = None if points is None else landmark_rows(points)
         view = _arms_in_view_rows(rows)
         want = {g: view[g] and self.enabled[g] for g in ARM_GROUPS}
+        arms_limited = self.arms.counts["speed_limited"]
         arm_step = self.arms.step(hold_hidden_arms(points, want) if any(want.values()) else None,
                                   t)
         held = self.held
@@ -320,21 +331,24 @@ class ImitationPipeline:
                     for i in GROUP_INDEX[g]:
                         held[i] = arm_command[i]
                     tracked[g] = True
-        self._extras(points, rows, t, tracked, visibility)
+        if self._extras(points, rows, t, tracked, visibility, hand21) and \
+                arms_limited == self.arms.counts["speed_limited"]:
+            self._extra_limited += 1
         for g, on in tracked.items():
             self.group_counts[g] += on
         command = np.array(held) if any(tracked.values()) else None
         return ImitationStep(command, tracked, arm_step)
 
-    def _extras(self, points, rows, t, tracked, visibility):
+    def _extras(self, points, rows, t, tracked, visibility, hand21=None):
+        """The head's and hands' step; True when their command was speed-limited."""
         wanted = self._extra_wanted
         if not wanted or points is None:
             return
         seam = self.head_hands
         if hasattr(seam, "from_rows"):
-            values = seam.from_rows(rows, wanted, visibility_list(visibility))
+            values = seam.from_rows(rows, wanted, visibility_list(visibility), hand21)
         else:
-            values = seam(points, wanted, visibility)
+            values = seam(points, wanted, visibility, *([hand21] if hand21 else []))
         base = _BASE
         x = self.held[base:]
         seen = []
@@ -355,6 +369,7 @@ class ImitationPipeline:
             for i in _EXTRA_INDEX[g]:
                 self.held[base + i] = command[i]
             tracked[g] = True
+        return self.extra_safety.limited
 
 
 def default_head_hands():
