@@ -156,3 +156,22 @@ def test_commands_of_parts_received_apart_are_counted_once_each_and_never_merged
     times = command_times(tracks)
     assert len(times) == 59
     assert np.all(np.diff(times) > 0)
+
+
+def test_a_part_received_late_or_a_burst_of_two_commands_counts_right():
+    """A loaded machine: the head of command 7 received 22 ms late (over half a 30 Hz period,
+    which the old rule made a command of its own); the skeletal model's frame queue catching
+    up sends commands 12 and 13 only 4 ms apart, each with its head (two commands, not one).
+    The left arm misses command 30 (not tracked): the head alone there is a command."""
+    from peppertrace.core.quality import command_times
+    frames = np.arange(40) / 30.0
+    frames[13] = frames[12] + 0.004
+    left = np.delete(frames, [30])
+    head = frames + 0.003
+    head[7] += 0.022
+    right = frames[:-1] + 0.002      # a stop cut the right arm's last message
+    tracks = {"LShoulderPitch": (left, np.zeros(39)), "RShoulderPitch": (right, np.zeros(39)),
+              "HeadYaw": (head, np.zeros(40))}
+    times = command_times(tracks)
+    assert len(times) == 40
+    assert np.all(np.diff(times) > 0)

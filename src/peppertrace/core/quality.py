@@ -17,6 +17,7 @@
 - joints: per joint min, max, max_speed_rad_s (between consecutive commands) and
   time_at_limit_share.
 """
+import bisect
 import math
 
 import numpy as np
@@ -111,22 +112,35 @@ def command_times(tracks):
     same order. When every joint has as many samples, the k-th sample of each is the k-th
     command. Otherwise (a part not tracked all the time, or a start or stop cutting between
     a command's messages) the joint sampled most often is the clock: each of its samples is
-    a command, and another part's sample further than half a command period from all of them
-    is a command of its own. Receipt jitter never merges two commands this way.
+    a command. Each other part's sample joins the nearest command within one command period
+    that has none of that part yet (a part is in a command once), else it is a command of
+    its own. So receipt jitter never splits a command (a loaded machine received one part
+    over half a period late) nor merges two (the skeletal model's frame queue sends two
+    commands a few ms apart when it catches up).
     """
     series = [np.asarray(t, dtype=float) for t, _ in tracks.values()]
     if len({len(t) for t in series}) == 1:
         return np.min(np.vstack(series), axis=0)
-    clock = max(series, key=len)
+    series.sort(key=len, reverse=True)
+    clock = np.sort(series[0])
     if len(clock) < 2:
         return np.unique(np.concatenate(series))
-    half = 0.5 * float(np.median(np.diff(clock)))
+    period = float(np.median(np.diff(clock)))
     times = list(clock)
-    for t in np.unique(np.concatenate(series)):
-        i = int(np.searchsorted(times, t))
-        near = [abs(times[j] - t) for j in (i - 1, i) if 0 <= j < len(times)]
-        if min(near) > half:
+    joints = {}      # each distinct series (a part's joints share theirs) once
+    for t in series[1:]:
+        joints.setdefault(t.tobytes(), np.sort(t))
+    for part in joints.values():
+        taken = set()
+        for t in part:
+            i = bisect.bisect_left(times, t)
+            free = [j for j in range(max(0, i - 2), min(len(times), i + 2))
+                    if j not in taken and abs(times[j] - t) <= period]
+            if free:
+                taken.add(min(free, key=lambda j: abs(times[j] - t)))
+                continue
             times.insert(i, float(t))
+            taken = {j + (j >= i) for j in taken} | {i}
     return np.asarray(times)
 
 
