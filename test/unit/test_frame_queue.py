@@ -33,3 +33,19 @@ def test_clear_forgets_without_dropping():
 def test_a_queue_without_room_is_refused():
     with pytest.raises(ValueError, match="room for one frame"):
         FrameQueue(0)
+
+
+def test_a_frame_that_waited_over_a_period_is_skipped_only_for_a_newer_one():
+    """After one slow frame the next has waited less than a period: it is done. Behind a
+    worker that stays slow the older frame has waited longer: the newest is taken instead."""
+    q = FrameQueue(2)
+    q.put(("a", 0.000))
+    q.put(("b", 0.033))
+    assert q.take_fresh(0.030, 0.033) == (("a", 0.000), 0)     # waited 30 ms: done
+    q.put(("c", 0.066))
+    assert q.take_fresh(0.120, 0.033) == (("c", 0.066), 1)     # b waited 87 ms: skipped
+    q.put(("d", 0.100))
+    assert q.take_fresh(0.500, 0.033) == (("d", 0.100), 0)     # the last frame is never skipped
+    q.put(("e", 0.2))
+    q.put(("f", 0.233))
+    assert q.take_fresh(0.5, None) == (("e", 0.2), 0)          # no camera rate yet: no skipping

@@ -7,6 +7,13 @@ the worker is free: dropped though the worker catches up at once. ``depth`` fram
 more than the slot) absorb one slow frame; when the worker truly falls behind, the queue
 stays full and the oldest frame is pushed out, so no frame waits behind more than
 ``depth - 1`` others (latency stays bounded). A frame pushed out unprocessed is a drop.
+
+The queue absorbs a slow frame, not a slow worker: when inference is slower than the camera
+all the time, a full queue would make every frame wait a period more (the demo on a busy
+machine: 45 ms median wait, latency p95 128 ms). ``take_fresh(now, max_wait_s)`` skips
+(drops) a frame that has waited longer than ``max_wait_s`` while a newer one waits behind
+it: after one slow frame the next has waited less than a period and is done; behind a
+worker that stays slow the newest is taken, as with a one-frame slot.
 """
 from collections import deque
 
@@ -26,6 +33,17 @@ class FrameQueue:
     def take(self):
         """The oldest waiting frame, or None."""
         return self._items.popleft() if self._items else None
+
+    def take_fresh(self, now, max_wait_s, arrived=lambda item: item[-1]):
+        """(the oldest frame that has not waited over ``max_wait_s`` while a newer one waits,
+        or None; how many older ones were skipped: drops). ``arrived(item)`` is a frame's
+        arrival time on ``now``'s clock; ``max_wait_s`` None skips nothing."""
+        skipped = 0
+        if max_wait_s is not None:
+            while len(self._items) > 1 and now - arrived(self._items[0]) > max_wait_s:
+                self._items.popleft()
+                skipped += 1
+        return self.take(), skipped
 
     def clear(self):
         """Forget the waiting frames (not drops: the node was disabled); returns how many."""

@@ -29,6 +29,12 @@ class FrameWorker:
                 self.stats["dropped"] += 1
             self._cond.notify()
 
+    def _no_frame_waiting(self):
+        """The hand model (a second model, ~0.3x Pose's time) runs only in the time the
+        camera leaves: while a frame waits it would make every frame later."""
+        with self._cond:
+            return not len(self._queue)
+
     def processing_rate(self):
         return self.frames.processing_rate(time.monotonic(), self._enabled)
 
@@ -42,7 +48,13 @@ class FrameWorker:
                     self._cond.wait(0.5)
                 if self._stop:
                     return
-                item = self._queue.take()
+                # A frame that waited over a camera period while a newer one waits is
+                # skipped: the queue absorbs one slow frame, not a worker slower than the
+                # camera (core.frame_queue).
+                rate = self.frame_rate()
+                item, skipped = self._queue.take_fresh(time.monotonic(),
+                                                       1.0 / rate if rate else None)
+                self.stats["dropped"] += skipped
                 reset, self._pending_reset = self._pending_reset, False
                 new_filter, self._pending_filter = self._pending_filter, None
             try:   # nothing here may stop the worker: a reset or a frame that fails is told
@@ -106,7 +118,8 @@ class FrameWorker:
         self._set_mode(mode)
         stamp = color.header.stamp.to_sec() or rospy.get_time()
         intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
-        res = self.pipeline.process(img, stamp, depth, scale, intr, order=order)
+        res = self.pipeline.process(img, stamp, depth, scale, intr, order=order,
+                                    hands_now=self._no_frame_waiting)
         t_processed = time.monotonic()
         c_processed = time.thread_time()
         self.stats["processed"] += 1
