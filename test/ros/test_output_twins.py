@@ -59,7 +59,8 @@ class Recorded:
     def reset(self, rate_hz=None, pose=None):
         pass
 
-    def process(self, img, stamp, depth=None, scale=None, intrinsics=None, order="bgr"):
+    def process(self, img, stamp, depth=None, scale=None, intrinsics=None, order="bgr",
+                hands_now=None):
         from peppertrace.io.skeletal import FrameResult
 
         step = self.results[round(stamp, 6)]

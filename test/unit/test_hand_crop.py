@@ -199,3 +199,25 @@ def test_skeletal_pipeline_takes_the_hands_from_the_crops_when_switched_on(crops
     assert (rhand < 0.4) if crops else (rhand > 0.6), rhand
     assert (pipe.last_stages["hands"] > 0) == crops
     assert (pipe.hand_crops is not None) == crops
+
+
+def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
+    """The live node passes hands_now (no camera frame waiting): refused, the frame is done
+    with Pose alone and the hands keep their Pose reading; allowed, the crop reads them."""
+    from peppertrace.core import skeletal_config
+    from peppertrace.core.pepper import IMITATED_JOINTS
+    from peppertrace.io.skeletal import SkeletalPipeline
+    cfg = skeletal_config.from_dict({"filter": "none", "inference_threads": 1,
+                                     "hand_crops": True, "hand_crop_every": 1})
+    image = cv2.imread(str(PHOTOS / "basketball1.png"))
+    pipe = SkeletalPipeline(cfg)
+    asked = []
+    try:
+        busy = pipe.process(image, 0.0, hands_now=lambda: asked.append(1) or False)
+        tried = pipe.hand_crops.counts["tried"]
+        free = pipe.process(image, 0.1, hands_now=lambda: True)
+    finally:
+        pipe.close()
+    assert asked and tried == 0 and pipe.last_stages["hands"] > 0
+    rhand = IMITATED_JOINTS.index("RHand")
+    assert busy.command[rhand] > 0.6 and free.command[rhand] < busy.command[rhand]

@@ -102,10 +102,14 @@ class SkeletalPipeline:
         return dict(self.arms.counts) if self.arms else {
             "frames": 0, "tracked": 0, "clamped": 0, "speed_limited": 0, "refused": 0}
 
-    def process(self, bgr, t, depth=None, depth_scale=None, intrinsics=None, order="bgr"):
+    def process(self, bgr, t, depth=None, depth_scale=None, intrinsics=None, order="bgr",
+                hands_now=None):
         """Run one frame taken at time ``t`` (s). ``depth`` None selects world mode.
 
         ``order`` "rgb" when ``bgr`` is really RGB (a ROS rgb8 image: no conversion needed).
+        ``hands_now``: asked after Pose, whether the hand stage may run on this frame (the
+        live node: only while no camera frame waits; None: always). A frame without it
+        holds the hands' last reading, as a frame that is not a hand's turn.
         """
         arms = self.arms or self._new_arms(self.rate_hz or 15.0)
         mode = "world" if depth is None else "depth"
@@ -120,7 +124,8 @@ class SkeletalPipeline:
                                                          self.estimator.last_s)
         self.last_inference_s = inference
         hand21, t_hands = None, t1
-        if self.hand_crops is not None and pose is not None:
+        if self.hand_crops is not None and pose is not None and (hands_now is None
+                                                                  or hands_now()):
             hand21 = self.hand_crops.process(bgr, order, pose)
             t_hands = time.perf_counter()
         points = None
