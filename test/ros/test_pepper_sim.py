@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, MAX_VELOCITY,
+from peppertrace.core.pepper import (ARM_JOINTS, JOINT_LIMITS, LEFT_ARM_JOINTS, MAX_VELOCITY,
                                      OTHER_JOINTS_AT_REST, REST_POSTURE, RIGHT_ARM_JOINTS)
 
 pytestmark = pytest.mark.ros
@@ -35,6 +35,7 @@ class Recorder:
         self.lock = threading.Lock()
         self.states = []
         self.report = None
+        self.reports = 0
         self.subs = [rospy.Subscriber("/joint_states", JointState, self.on_state, queue_size=200),
                      rospy.Subscriber("/pepper_sim/report", String, self.on_report)]
 
@@ -47,6 +48,7 @@ class Recorder:
 
     def on_report(self, msg):
         self.report = json.loads(msg.data)
+        self.reports += 1
 
     def since(self, t0):
         with self.lock:
@@ -167,6 +169,27 @@ def test_speed_and_limits_hold_when_asked_for_more(sim):
     assert speeds[:, 5].max() > 0.9 * vmax[5], "it moved as fast as allowed"
     clamped = [JOINT_LIMITS[n][1] if i % 2 else JOINT_LIMITS[n][0] for i, n in enumerate(names)]
     assert pos[-1, 5:] == pytest.approx(clamped)
+
+
+def test_a_stream_of_commands_is_reported_a_few_times_a_second_and_every_one_counted(sim):
+    """The counts of a 30 Hz stream grow with every command: they go out at most every
+    REPORT_MIN_INTERVAL_S (not with each of the 50 ticks a second), and once the stream
+    stops the report counts every command."""
+    from peppertrace.ros.pepper_sim import REPORT_MIN_INTERVAL_S
+    rospy, rec, pubs, _ = sim
+    before, heard = rec.report, rec.reports
+    names = list(LEFT_ARM_JOINTS)
+    sent, t0 = 60, time.monotonic()
+    for k in range(sent):
+        pos = [JOINT_LIMITS[n][0] + 0.4 + 0.01 * (k % 10) for n in names]
+        pubs["left"].publish(trajectory(names, [(1 / 30, pos)]))
+        time.sleep(1 / 30)
+    report = rec.wait_report(lambda r: r["accepted"] >= before["accepted"] + sent)
+    assert report["accepted"] == before["accepted"] + sent
+    assert report["refused"] == before["refused"]
+    elapsed = time.monotonic() - t0
+    assert rec.reports - heard <= elapsed / REPORT_MIN_INTERVAL_S + 3, (rec.reports - heard,
+                                                                       elapsed)
 
 
 def test_malformed_trajectories_are_refused_and_counted(sim):

@@ -21,6 +21,8 @@ from peppertrace.io import stick_figure
 from peppertrace.ros.images import bgr_message
 
 REPORT_MIN_INTERVAL_S = 0.2
+# Report keys that change in normal running; the others (refusals, clamps) are news.
+ROUTINE_COUNTS = ("received", "accepted", "speed_limited", "collision_limited", "head_limited")
 # Controller -> its config key (config/pepper_sim.yaml).
 TOPIC_KEYS = {"left": "left_command_topic", "right": "right_command_topic",
               "head": "head_command_topic", "left_hand": "left_hand_command_topic",
@@ -102,11 +104,13 @@ class PepperSim:
         if not force and report == self._reported:
             return
         now = self.clock()
-        # speed_limited grows every step of a limited motion: a few updates a second tell
-        # as much; anything else (a refusal, a clamp) goes out at once.
-        only_speed = self._reported is not None and all(
-            report[k] == self._reported[k] for k in report if k != "speed_limited")
-        if only_speed and not force and now - self._reported_at < REPORT_MIN_INTERVAL_S:
+        # The counts of commands received, accepted and speed-limited grow with every
+        # command (150 a second): a few updates a second tell as much, and a report each
+        # tick (JSON, latched) was a quarter of this node's CPU. A refusal or a clamp goes
+        # out at once.
+        routine = self._reported is not None and all(
+            report[k] == self._reported[k] for k in report if k not in ROUTINE_COUNTS)
+        if routine and not force and now - self._reported_at < REPORT_MIN_INTERVAL_S:
             return
         self._reported, self._reported_at = report, now
         self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
