@@ -4,40 +4,15 @@ colours and aspect ratio when scaled into the feed view, and fine detail is aver
 import numpy as np
 
 from peppertrace.core.pepper import ARM_JOINTS, joint_limits
+import plot_pixels
+from plot_pixels import near, on_screen, pixels
 
 COMMANDED = (0x36, 0xC5, 0xF0)
 
 
 # Plot 1 (LShoulderRoll): plot 0 carries the legend over its top-left corner.
 def shown(qtbot):
-    from peppertrace.gui.plots import JointPlots
-    w = JointPlots(10.0, 0.05)
-    qtbot.addWidget(w)
-    w.resize(800, 600)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
-
-
-def pixels(widget):
-    """The widget as drawn, (h, w, 3) RGB."""
-    img = widget.grab().toImage().convertToFormat(4)   # QImage.Format_RGB32
-    ptr = img.constBits()
-    ptr.setsize(img.height() * img.bytesPerLine())
-    a = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine() // 4, 4)
-    return a[:, :img.width(), 2::-1].copy()
-
-
-def on_screen(w, plot, x, y):
-    """Widget pixel (col, row) of data point (x, y) in plot `plot`."""
-    vb = w.plots[plot].getViewBox()
-    p = w.mapFromScene(vb.mapViewToScene(__import__("pyqtgraph").Point(x, y)))
-    return p.x(), p.y()
-
-
-def near(img, col, row, colour, r=2):
-    patch = img[max(0, row - r):row + r + 1, max(0, col - r):col + r + 1].reshape(-1, 3)
-    return bool((np.abs(patch.astype(int) - colour).sum(axis=1) < 40).any())
+    return plot_pixels.shown(qtbot, 0.05)
 
 
 def redraw(w, qtbot, now, t, v):

@@ -8,6 +8,8 @@ import pytest
 
 from peppertrace.core import head_limits
 from peppertrace.core.pepper import ARM_JOINTS, HAND_JOINTS, HEAD_JOINTS
+import plot_pixels
+from plot_pixels import near, on_screen, pixels
 
 PARTS = HEAD_JOINTS + HAND_JOINTS
 YAW, PITCH = PARTS.index("HeadYaw"), PARTS.index("HeadPitch")
@@ -17,33 +19,7 @@ UP_STRAIGHT = math.radians(25.5)
 
 
 def shown(qtbot, joints=PARTS):
-    from peppertrace.gui.plots import JointPlots
-    w = JointPlots(10.0, 0.02, joints=joints)
-    qtbot.addWidget(w)
-    w.resize(800, 600)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
-
-
-def pixels(widget):
-    img = widget.grab().toImage().convertToFormat(4)   # QImage.Format_RGB32
-    ptr = img.constBits()
-    ptr.setsize(img.height() * img.bytesPerLine())
-    a = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine() // 4, 4)
-    return a[:, :img.width(), 2::-1].copy()
-
-
-def on_screen(w, plot, x, y):
-    import pyqtgraph as pg
-    vb = w.plots[plot].getViewBox()
-    p = w.mapFromScene(vb.mapViewToScene(pg.Point(x, y)))
-    return int(p.x()), int(p.y())
-
-
-def near(img, col, row, colour, r=2):
-    patch = img[max(0, row - r):row + r + 1, max(0, col - r):col + r + 1].reshape(-1, 3)
-    return bool((np.abs(patch.astype(int) - colour).sum(axis=1) < 40).any())
+    return plot_pixels.shown(qtbot, 0.02, joints)
 
 
 def turning(now=100.0, pitch=UP_TURNED):
