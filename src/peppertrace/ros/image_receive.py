@@ -18,6 +18,7 @@ import threading
 import time
 
 import numpy as np
+from rospy import AnyMsg
 from sensor_msgs.msg import Image
 
 _HEAD = struct.Struct("<3II")      # seq, secs, nsecs, frame_id length
@@ -135,7 +136,6 @@ class ArrivalRead(DirectRead):
         return memoryview(self._reused)[:size]
 
     def _message(self, data):
-        from rospy import AnyMsg
         return AnyMsg()
 
 
