@@ -132,4 +132,4 @@ def test_browse_plays_an_old_realsense_recording_as_the_camera(app_window, rospy
             s.unregister()
     assert len(heard["color"]) == 6 and heard["color"][0].width == 90
     assert list(heard["info"][0].K)[:3] == [120.0, 0.0, 44.5]
-    assert any("read by pyrealsense2" in line for line in w.log_view.lines())
+    assert any("read with rosbag" in line for line in w.log_view.lines())

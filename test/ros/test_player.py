@@ -205,7 +205,7 @@ def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
     assert list(got["info"][0].K) == pytest.approx([160.0, 0, 67.0, 0, 161.0, 119.5, 0, 0, 1])
     stamps = [m.header.stamp.to_sec() for m in got["color"]]
     assert stamps == sorted(stamps) and len(set(stamps)) == 8
-    assert any("read by pyrealsense2" in s for s in shown), shown
+    assert any("read with rosbag" in s for s in shown), shown
     assert any("8 frames played" in s for s in shown), shown
 
 

@@ -62,11 +62,10 @@ def run(roscore, rospy, tmp_path, *args, until="video_driver: finished"):
         col.close()
 
 
-@pytest.mark.parametrize("compression, reader", [
-    ("none", "read by pyrealsense2"),
-    ("bz2", "read with rosbag (pyrealsense2 cannot read bz2-compressed bags)")])
+@pytest.mark.parametrize("compression", ["none", "bz2"])
 def test_an_old_realsense_bag_drives_the_skeletal_model_with_depth(
-        roscore, rospy_node, tmp_path, compression, reader):
+        roscore, rospy_node, tmp_path, compression):
+    reader = "read with rosbag"
     # Depth as a D400 records it: its own smaller image and intrinsics, 0.1 mm units.
     depth = np.full((480, 270), 25000, np.uint16)
     bag = tmp_path / "video_input.bag"

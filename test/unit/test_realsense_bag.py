@@ -15,7 +15,7 @@ import rosbag
 
 from peppertrace.ros.realsense_bag import open_recording
 from peppertrace.ros.realsense_bag_writer import write_realsense_bag
-from peppertrace.io.sources import SourceError
+from peppertrace.io.sources import RealSenseSource, SourceError
 
 REPO = Path(__file__).resolve().parents[2]
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
@@ -52,6 +52,11 @@ def write(path, frames, **kw):
 
 def read_all(path, **kw):
     with open_recording(path, **kw) as source:
+        return source, list(source)
+
+
+def read_with_pyrealsense2(path):
+    with RealSenseSource(path) as source:
         return source, list(source)
 
 
@@ -110,11 +115,13 @@ def check_recording(source, got, frames):
         assert set(np.unique(f.depth)) <= {0, 1200, 2500}
 
 
-def test_pyrealsense2_plays_an_old_bag_with_depth_aligned(tmp_path, frames):
+@pytest.mark.parametrize("compression", ["none", "lz4", "bz2"])
+def test_an_old_bag_plays_every_frame_with_depth_aligned(tmp_path, frames, compression):
     path = tmp_path / "rec.bag"
-    write(path, frames)
+    write(path, frames, compression=compression)
     source, got = read_all(path)
-    assert "read by pyrealsense2" in source.describe()
+    assert "read with rosbag" in source.describe()
+    assert source.frame_count == len(frames)
     check_recording(source, got, frames)
     # Aligned: the box's centre (1.2 m, on the depth camera's axis) lands where the recorded
     # extrinsics put it in the colour image: p_color = R p_depth + t, then colour intrinsics.
@@ -145,11 +152,12 @@ def test_pyrealsense2_plays_every_frame_when_the_machine_is_slow_to_start(
     path = tmp_path / "rec.bag"
     write(path, frames)
     monkeypatch.setattr(rs, "pipeline", LateStart)
-    source, got = read_all(path)
+    source, got = read_with_pyrealsense2(path)
     assert "read by pyrealsense2" in source.describe()
     # The old order lost the first 4 frames here, every time. pyrealsense2's pipeline can
     # still drop the very first frameset on a loaded machine (1 run in 25 with two CPU
-    # burners): at most that one, and the rest whole and in order.
+    # burners; the reason .bag files play through rosbag): at most that one, the rest whole
+    # and in order.
     skipped = len(frames) - len(got)
     assert skipped <= 1, f"{skipped} frames lost"
     assert all(np.array_equal(f.bgr, img) for f, img in zip(got, frames[skipped:]))
@@ -158,17 +166,20 @@ def test_pyrealsense2_plays_every_frame_when_the_machine_is_slow_to_start(
 
 
 def test_rosbag_reader_agrees_with_pyrealsense2(tmp_path, frames):
-    """`rosbag compress` (bz2) makes a bag pyrealsense2 cannot read (it crashes the process):
-    the rosbag reader takes it, with the same frames, times, intrinsics and aligned depth."""
-    write(tmp_path / "lz4.bag", frames, compression="lz4")
-    write(tmp_path / "bz2.bag", frames, compression="bz2")
-    ref_source, ref = read_all(tmp_path / "lz4.bag")
-    source, got = read_all(tmp_path / "bz2.bag")
+    """The rosbag reader gives what pyrealsense2's playback and rs.align give: the same
+    frames, times, intrinsics and aligned depth, pixel for pixel (after the first frameset,
+    which pyrealsense2 may drop on a busy machine: see the late-start test)."""
+    path = tmp_path / "lz4.bag"
+    write(path, frames, compression="lz4")
+    ref_source, ref = read_with_pyrealsense2(path)
+    source, got = read_all(path)
     assert "read by pyrealsense2" in ref_source.describe()
-    assert "read with rosbag (pyrealsense2 cannot read bz2-compressed bags)" in source.describe()
-    check_recording(source, got, frames)
-    assert source.frame_count == len(frames)
-    for a, b in zip(ref, got):
+    assert source.intrinsics == pytest.approx(ref_source.intrinsics)
+    assert source.depth_scale == pytest.approx(ref_source.depth_scale)
+    lost = len(got) - len(ref)
+    assert lost in (0, 1), f"pyrealsense2 lost {lost} frames"
+    for a, b in zip(ref, got[lost:]):
+        assert a.t == pytest.approx(b.t - got[lost].t, abs=1e-4)
         assert np.array_equal(a.bgr, b.bgr)
         assert np.array_equal(a.depth, b.depth)       # pixel for pixel what rs.align gives
 
@@ -195,9 +206,9 @@ def run_offline(*argv):
     return proc.returncode, proc.stderr
 
 
-@pytest.mark.parametrize("compression, reader", [("none", "read by pyrealsense2"),
-                                                 ("bz2", "read with rosbag")])
-def test_offline_converts_an_old_bag_in_depth_mode(tmp_path, frames, compression, reader):
+@pytest.mark.parametrize("compression", ["none", "bz2"])
+def test_offline_converts_an_old_bag_in_depth_mode(tmp_path, frames, compression):
+    reader = "read with rosbag"
     path = tmp_path / "video_input.bag"
     write(path, frames, compression=compression)
     code, err = run_offline(path, "--out", tmp_path / "out", "--quiet", "--filter", "none")
@@ -297,32 +308,35 @@ def filtered(src, dst, drop):
     return dst
 
 
-def test_a_bag_pyrealsense2_refuses_is_read_with_rosbag(tmp_path, frames):
-    """Without the sensors' info topics pyrealsense2 finds no stream (a RuntimeError, not a
-    crash); the rosbag reader needs only the streams' own topics."""
+def test_a_bag_without_the_sensors_info_is_read_whole(tmp_path, frames):
+    """Without the sensors' info topics pyrealsense2 finds no stream ("No streams are
+    selected!"); the rosbag reader needs only the streams' own topics."""
     whole = tmp_path / "whole.bag"
     write(whole, frames[:3])
     trimmed = filtered(whole, tmp_path / "trimmed.bag",
                        lambda t: t in ("/device_0/sensor_0/info", "/device_0/sensor_1/info"))
     ref_source, ref = read_all(whole)
     source, got = read_all(trimmed)
-    assert "read with rosbag (pyrealsense2 refused it: No streams are selected!)" in \
-        source.describe()
+    assert "read with rosbag" in source.describe()
+    with pytest.raises(SourceError, match="No streams are selected"):
+        read_with_pyrealsense2(trimmed)
     assert len(got) == 3 and source.intrinsics == pytest.approx(COLOR_INTR)
     for a, b in zip(ref, got):
         assert np.array_equal(a.bgr, b.bgr) and np.array_equal(a.depth, b.depth)
         assert a.t == pytest.approx(b.t, abs=1e-6)
 
 
-def test_pyrealsense2_takes_each_frames_own_depth_units(tmp_path, frames):
+def test_both_readers_take_each_frames_own_depth_units(tmp_path, frames):
     """Without the Depth Units option pyrealsense2's sensor reports a made-up 0.01 m; the
-    frames (librealsense 2.45+) carry their own units, which the source uses."""
+    frames (librealsense 2.45+) carry their own units, which both readers use."""
     whole = tmp_path / "whole.bag"
     write_realsense_bag(whole, frames[:2], [made_depth()] * 2, fps=FPS, depth_scale=0.0001)
     trimmed = filtered(whole, tmp_path / "no_option.bag", lambda t: "/option/" in t)
     source, got = read_all(trimmed)
-    assert "read by pyrealsense2" in source.describe()
     assert [f.depth_scale for f in got] == pytest.approx([0.0001, 0.0001])
+    assert "no Depth Units option recorded" in source.describe()
+    source, got = read_with_pyrealsense2(trimmed)
+    assert got and all(f.depth_scale == pytest.approx(0.0001) for f in got)
 
 
 def test_a_recording_without_colour_says_so(tmp_path, frames):

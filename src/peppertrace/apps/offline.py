@@ -18,7 +18,7 @@ or an image folder, frame by frame (none dropped), and writes into DIR:
   the frames against MediaPipe's own share of frames with that arm's shoulder, elbow and
   wrist visible, and their ratio), tracked_frames_per_part, fps (processing speed), mode (depth or world),
   clamped, speed_limited and refused counts, what ran, and ``reader``: how the input was read
-  (e.g. an old RealSense .bag "read by pyrealsense2" or "read with rosbag (why)").
+  (e.g. an old RealSense .bag "read with rosbag", a .db3 "read by pyrealsense2").
 
 A plain ROS 1 bag (not a RealSense recording) plays when ``--color-topic`` and
 ``--depth-topic`` name its colour and aligned depth sensor_msgs/Image topics.

@@ -1,6 +1,6 @@
 """Offline conversion speed: `peppertrace offline` on the sample video of a real person, and
 on an old RealSense ROS 1 .bag made from it (its frames plus a made depth plane: no RGB-D
-recording of a person exists in any package), read by pyrealsense2 and by rosbag."""
+recording of a person exists in any package), and its two readers (rosbag, pyrealsense2)."""
 import json
 import tempfile
 import time
@@ -45,13 +45,14 @@ def bench_offline(video=VIDEO):
 
 
 def bench_offline_realsense_bag(video=VIDEO):
-    """The same command on a RealSense .bag (depth mode) by each reader, and the readers alone
-    on one LZ4 bag (the rosbag reader aligns depth itself; pyrealsense2 uses rs.align)."""
+    """The same command on a RealSense .bag (depth mode), LZ4 and bz2, and the two readers
+    alone on one LZ4 bag (the rosbag reader aligns depth itself; pyrealsense2 uses rs.align)."""
     if not Path(video).exists():
         return [("offline .bag: sample video", "missing: run make setup", "", None)]
     import cv2
     import numpy as np
-    from peppertrace.ros.realsense_bag import RosbagRealSense, _open_index, open_recording
+    from peppertrace.io.sources import RealSenseSource
+    from peppertrace.ros.realsense_bag import open_recording
     from peppertrace.ros.realsense_bag_writer import write_realsense_bag
 
     cap = cv2.VideoCapture(str(video))
@@ -62,26 +63,23 @@ def bench_offline_realsense_bag(video=VIDEO):
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         bags = {}
-        for compression, reader in (("lz4", "pyrealsense2"), ("bz2", "rosbag")):
+        reader = "rosbag"      # what open_recording reads every version 2 .bag with
+        for compression in ("lz4", "bz2"):
             bag = bags[compression] = Path(tmp) / f"recording_{compression}.bag"
             write_realsense_bag(bag, frames, [depth] * len(frames), fps=30,
                                 depth_intrinsics=(270 * 0.7, 270 * 0.7, 135, 240),
                                 compression=compression)
             code, wall, summary = _convert(bag)
             if code != 0 or reader not in summary["reader"]:
-                rows.append((f"offline .bag ({reader})", f"failed (exit {code}, "
+                rows.append((f"offline .bag ({compression})", f"failed (exit {code}, "
                              f"{summary and summary['reader']})", "", None))
                 continue
             rows.append((f"offline .bag ({compression}): conversion speed, {reader} "
                          f"({summary['mode']} mode)", summary["frames"] / wall, "fps", None))
         per_frame = {}
         for reader in ("pyrealsense2", "rosbag"):
-            if reader == "pyrealsense2":
-                source = open_recording(bags["lz4"])
-            else:
-                index = _open_index(bags["lz4"])
-                source = RosbagRealSense(bags["lz4"], index, index.get_type_and_topic_info()
-                                         .topics, "bench")
+            source = (RealSenseSource(bags["lz4"]) if reader == "pyrealsense2"
+                      else open_recording(bags["lz4"]))
             start = time.monotonic()
             with source:
                 n = sum(1 for _ in source)

@@ -8,9 +8,9 @@ the file knows them, and ``t``: seconds since the first frame.
 - RealSense recordings (``.bag``; librealsense 2.56+ also writes ``.db3``) play through
   pyrealsense2 without a camera, not in real time (every frame is read, the caller paces),
   with depth aligned to colour by ``rs.align``. ROS 1 ``.bag`` files go to ``bag_opener``
-  when one is given: peppertrace.ros.realsense_bag.open_recording passes the one that looks
-  at the bag with rosbag first (pyrealsense2 crashes on some bags) and reads it with rosbag
-  where pyrealsense2 cannot; the offline command and the video driver open inputs that way.
+  when one is given: peppertrace.ros.realsense_bag.open_recording passes the one that reads
+  them with rosbag (every frame exactly, and bz2 bags, which crash pyrealsense2); the offline
+  command and the video driver open inputs that way.
 - ``.mp4/.avi/.mov/.mkv`` and folders of ``.png/.jpg`` have no depth: callers use MediaPipe's
   world landmarks ("world" mode).
 """

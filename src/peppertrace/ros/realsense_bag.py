@@ -1,16 +1,18 @@
 """ROS 1 ``.bag`` recordings as frame sources: RealSense recordings and plain camera bags.
 
-``open_recording`` is ``peppertrace.io.sources.open_source`` with ``.bag`` files looked at first
-(with rosbag, which reads only the index), because pyrealsense2 does not fail cleanly on every
-bag: it kills the process (segmentation fault) on a bz2-compressed one (``rosbag compress``'s
-default). So:
+``open_recording`` is ``peppertrace.io.sources.open_source`` with ``.bag`` files read here, with
+rosbag, rather than through pyrealsense2's playback:
 
 - a RealSense recording (``/file_version`` and librealsense's ``/device_0/...`` topics, see
-  realsense_bag_layout) that is uncompressed or LZ4 plays through pyrealsense2 (its playback
-  and ``rs.align``); a bz2 one, or one pyrealsense2 refuses, plays through ``RosbagRealSense``
-  here: colour, depth aligned to colour with the recorded intrinsics, extrinsics and depth
-  units (peppertrace.core.align), and the cameras' timestamps. The choice is in
-  ``source.describe()`` (which the video driver and ``peppertrace offline`` print);
+  realsense_bag_layout), uncompressed, LZ4 or bz2, plays through ``RosbagRealSense``: colour,
+  depth aligned to colour with the recorded intrinsics, extrinsics and depth units
+  (peppertrace.core.align, pixel for pixel what ``rs.align`` gives), and the cameras'
+  timestamps. rosbag reads every frame, in order, on any machine; pyrealsense2's playback
+  pipeline can drop the first frameset when the machine is busy as it starts, and it kills
+  the process (segmentation fault) on a bz2-compressed bag (``rosbag compress``'s default).
+  Only a version 1 recording (librealsense 2.0 betas), whose layout rosbag cannot map, goes
+  to pyrealsense2. The reader is named in ``source.describe()`` (which the video driver and
+  ``peppertrace offline`` print);
 - another ROS 1 bag plays when its colour and aligned depth ``sensor_msgs/Image`` topics are
   named (``color_topic``/``depth_topic``), with a CameraInfo from the colour topic's namespace;
   without them the message lists the bag's Image topics;
@@ -38,8 +40,11 @@ def open_bag(path, max_frames=None, color_topic=None, depth_topic=None):
     if not legacy and (L.FILE_VERSION_TOPIC not in topics or not _streams(topics, "Color")):
         bag.close()
         raise SourceError(_not_realsense(path, topics))
+    if not legacy:
+        return RosbagRealSense(path, bag, topics, max_frames)
+    # Version 1 (librealsense 2.0 betas, realsense_legacy_msgs) is a layout only
+    # pyrealsense2 reads.
     compression = bag.get_compression_info().compression
-    reason = None
     if compression not in PYREALSENSE_COMPRESSIONS:
         reason = f"pyrealsense2 cannot read {compression}-compressed bags"
     else:
@@ -52,14 +57,12 @@ def open_bag(path, max_frames=None, color_topic=None, depth_topic=None):
             reason = "pyrealsense2 is not installed"
         except SourceError as exc:
             reason = f"pyrealsense2 refused it: {exc.__cause__ or exc}"
-    if legacy:
-        bag.close()
-        raise SourceError(f"{path}: a RealSense recording of file version 1 (librealsense 2.0 "
-                          f"betas) that only pyrealsense2 reads, and {reason}: "
-                          + ("'rosbag decompress' it, then try again"
-                             if compression not in PYREALSENSE_COMPRESSIONS else
-                             "open it in realsense-viewer and record it again"))
-    return RosbagRealSense(path, bag, topics, reason, max_frames)
+    bag.close()
+    raise SourceError(f"{path}: a RealSense recording of file version 1 (librealsense 2.0 "
+                      f"betas) that only pyrealsense2 reads, and {reason}: "
+                      + ("'rosbag decompress' it, then try again"
+                         if compression not in PYREALSENSE_COMPRESSIONS else
+                         "open it in realsense-viewer and record it again"))
 
 
 def open_recording(path, fps=None, max_frames=None, color_topic=None, depth_topic=None):
@@ -200,9 +203,9 @@ class RosbagRealSense(_BagSource):
 
     kind = "realsense"
 
-    def __init__(self, path, bag, topics, reason, max_frames=None):
+    def __init__(self, path, bag, topics, max_frames=None):
         super().__init__(max_frames)
-        self.path, self.bag, self.reason = path, bag, reason
+        self.path, self.bag = path, bag
         self.color_topic = _streams(topics, "Color")[0]
         depths = _streams(topics, "Depth")
         self.depth_topic = depths[0] if depths else None
@@ -260,7 +263,7 @@ class RosbagRealSense(_BagSource):
         return d, float(scale)
 
     def describe(self):
-        text = super().describe() + f", read with rosbag ({self.reason})"
+        text = super().describe() + ", read with rosbag"
         return text + "".join(f"; {n}" for n in self.notes)
 
 

@@ -12,8 +12,8 @@ deliver it, every other frame; 0: every frame), ~loop (false),
 the aspect ratio: a 1080x1920 phone video costs 6 MB a frame on every hop otherwise),
 ~color_topic, ~depth_topic, ~info_topic, ~frame_id (what it publishes on), ~bag_color_topic and
 ~bag_depth_topic (a plain ROS 1 bag's colour and aligned depth Image topics; a RealSense .bag
-needs neither). Old RealSense .bag files play through pyrealsense2 or rosbag, whichever can
-read them (peppertrace.ros.realsense_bag); the log says which.
+needs neither). Old RealSense .bag files play through rosbag, every frame in order
+(peppertrace.ros.realsense_bag); the log says which reader played the input.
 """
 import time
 
