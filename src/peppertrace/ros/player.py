@@ -72,7 +72,7 @@ class BagPlayer(Player):
         self.pose_max_age_s = pose_max_age_s
         self.connect_wait_s = connect_wait_s
         self.post = None
-        self._pose = {}             # part -> (monotonic time, vector) from /joint_states
+        self._heard = {}            # names -> (monotonic time, latest /joint_states with them)
         self._pose_lock = threading.Lock()
         self._thread = None
         self._stop = threading.Event()
@@ -93,15 +93,21 @@ class BagPlayer(Player):
 
     def _on_joint_states(self, msg):
         now = time.monotonic()
+        # Read only when a replay starts (current_pose), heard 50 times a second: kept as
+        # it came, one message per set of names (a robot may publish its parts apart).
         with self._pose_lock:
-            for arm, q in arm_vectors(msg.name, msg.position, PARTS).items():
-                self._pose[arm] = (now, q)
+            self._heard[tuple(msg.name)] = (now, msg)
 
     def current_pose(self):
         """{part: vector} of the parts heard on /joint_states within pose_max_age_s."""
         now = time.monotonic()
         with self._pose_lock:
-            return {a: q for a, (t, q) in self._pose.items() if now - t <= self.pose_max_age_s}
+            heard = sorted(self._heard.values(), key=lambda e: e[0])
+        pose = {}
+        for t, msg in heard:            # the newest reading of each part wins
+            if now - t <= self.pose_max_age_s:
+                pose.update(arm_vectors(msg.name, msg.position, PARTS))
+        return pose
 
     # --- Player ----------------------------------------------------------------------
     def resolve(self, what):

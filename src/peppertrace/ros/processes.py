@@ -20,6 +20,10 @@ def log_tail(path, lines=3):
     return " | ".join(last)
 
 
+# Kernels built without CONFIG_PROC_CHILDREN have no /proc/<pid>/task/<tid>/children.
+_HAS_CHILDREN_LISTS = os.path.exists(f"/proc/{os.getpid()}/task/{os.getpid()}/children")
+
+
 def _proc_stat(pid):
     """(parent pid, start time in clock ticks) of a live process, or None."""
     try:
@@ -34,6 +38,36 @@ def _proc_stat(pid):
 
 def descendants(pid):
     """{pid: start time} of every live process below `pid` (Linux /proc; {} elsewhere)."""
+    if _HAS_CHILDREN_LISTS:
+        return _descendants_by_children(pid)
+    return _descendants_by_scan(pid)
+
+
+def _descendants_by_children(pid):
+    """Through each task's ``children`` list: only the tree below `pid` is read (a robot
+    handler looks every second; a scan of all of /proc cost ~2 ms each time)."""
+    out, todo = {}, [pid]
+    while todo:
+        parent = todo.pop()
+        try:
+            tasks = os.listdir(f"/proc/{parent}/task")
+        except OSError:
+            continue            # gone meanwhile
+        for tid in tasks:
+            try:
+                with open(f"/proc/{parent}/task/{tid}/children") as f:
+                    kids = [int(k) for k in f.read().split()]
+            except OSError:
+                continue        # the thread ended meanwhile
+            for kid in kids:
+                st = _proc_stat(kid)
+                if st is not None and kid not in out:
+                    out[kid] = st[1]
+                    todo.append(kid)
+    return out
+
+
+def _descendants_by_scan(pid):
     try:
         entries = [int(e) for e in os.listdir("/proc") if e.isdigit()]
     except OSError:
