@@ -13,6 +13,9 @@ plotted, HeadPitch's plot also draws the range in force at the commanded HeadYaw
 sample's pitch against its own yaw's range (gui.buffers.limits_in_force).
 
 Drawing at 30 redraws/s on a shared 2-core machine (bench_gui, target 25% of a core):
+- the widget is a LiveSceneView (gui.plot_canvas): a redraw copies a still picture of the
+  scene (axes, titles, bands, backgrounds) and draws the curves over it, instead of the
+  scene visiting all its items; the picture is drawn again only when the scene changes;
 - curves are WindowCurves (PlotCurveItems with fixed bounds, drawn as polylines: pyqtgraph's
   bookkeeping cost more than the drawing), fed at most one point per two pixels of the
   plot's width (a 10 s window at 50 Hz is 500 samples for some 400 pixels), the newest
@@ -20,9 +23,9 @@ Drawing at 30 redraws/s on a shared 2-core machine (bench_gui, target 25% of a c
 - the finite check is done once per snapshot, so a curve without gaps is drawn as one
   polyline unchecked; a curve with nothing to show in the window is cleared once and then
   left alone, so joints nobody sends cost nothing;
-- the x axis is fixed (seconds before now), so axes are never re-laid out, and they, the
-  titles and the legend repaint from pixmaps (DeviceCoordinateCache); the limit bands are
-  plain rectangles, one-pixel cosmetic pens, opaque colours;
+- the x axis is fixed (seconds before now), so axes are never re-laid out, and they and
+  the titles repaint from pixmaps (DeviceCoordinateCache) when the scene is painted; the
+  limit bands are plain rectangles, one-pixel cosmetic pens, opaque colours;
 - the view is opaque (the scene paints all of it), and Qt neither saves the painter around
   each item nor pads dirty rectangles for antialiasing (off): the same pixels, less work.
 """
@@ -40,6 +43,7 @@ import pyqtgraph as pg  # noqa: E402
 from peppertrace.core.pepper import ARM_JOINTS, joint_limits  # noqa: E402
 from peppertrace.core.head_limits import pitch_ranges  # noqa: E402
 from peppertrace.gui.buffers import at_limit, limits_in_force  # noqa: E402
+from peppertrace.gui.plot_canvas import LiveSceneView, WindowCurve  # noqa: E402
 
 # One-pixel cosmetic pens: a thicker line is stroked as a polygon, which more than doubles
 # the GUI's CPU use at 30 redraws a second (bench_gui).
@@ -60,67 +64,6 @@ POINTS_PER_PIXEL = 0.5
 MIN_POINTS = 50  # however narrow a plot, it gets this many points
 
 
-class WindowCurve(pg.PlotCurveItem):
-    """A one-pixel line through its points, bounded by its plot's fixed view, drawn lean.
-
-    PlotCurveItem's own setData and paint cost more than the drawing at 28 curves x 30
-    redraws/s (bench_gui --profile): after every setData it recomputes the bounds from the
-    data (nanmin/nanmax, pen padding in pixels, twice per paint), copies and checks the
-    arrays, and builds a QPainterPath. The view never moves and clips its children to itself,
-    so its rectangle bounds whatever the curve draws; the points go into QPolygonFs (one per
-    run of finite samples: a gap stays a gap) drawn as polylines. The legend reads `opts`.
-    """
-
-    def __init__(self, bounds, pen):
-        super().__init__(pen=pen)
-        self._bounds = QRectF(bounds)
-        self._lines = None   # the QPolygonFs of the current data, built at the first paint
-        self.empty = True
-
-    def boundingRect(self):
-        return self._bounds
-
-    def dataBounds(self, ax, frac=1.0, orthoRange=None):
-        r = self._bounds
-        return (r.left(), r.right()) if ax == 0 else (r.top(), r.bottom())
-
-    def setData(self, x=(), y=(), finite=None, **opts):
-        """Points (x, y); `finite`: whether every y is finite (None: find out). `opts`: only
-        PlotCurveItem's constructor passes them (the pen)."""
-        if "pen" in opts:
-            self.opts["pen"] = pg.mkPen(opts["pen"])
-        self.xData = np.asarray(x, dtype=float)
-        self.yData = np.asarray(y, dtype=float)
-        self._finite = finite
-        self._lines = None
-        self.update()
-
-    def getData(self):
-        if self.xData is None:
-            return np.zeros(0), np.zeros(0)
-        return self.xData, self.yData
-
-    def _polylines(self):
-        x, y = self.xData, self.yData
-        if x is None or len(x) < 2:
-            return []
-        if self._finite or (self._finite is None and np.isfinite(y).all()):
-            return [pg.functions.arrayToQPolygonF(x, y)]
-        ok = np.isfinite(y)
-        edges = np.flatnonzero(np.diff(np.r_[False, ok, False].astype(np.int8)))
-        return [pg.functions.arrayToQPolygonF(x[a:b], y[a:b])
-                for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
-
-    def paint(self, p, *args):
-        if self._lines is None:
-            self._lines = self._polylines()
-        if not self._lines:
-            return
-        p.setPen(self.opts["pen"])
-        for line in self._lines:
-            p.drawPolyline(line)
-
-
 def default_columns(joints):
     """The first half of `joints` in the first column, the rest in the second (ARM_JOINTS:
     the left arm, then the right)."""
@@ -136,7 +79,7 @@ def thin(n, most):
     return slice((n - 1) % step, None, step)
 
 
-class JointPlots(pg.GraphicsLayoutWidget):
+class JointPlots(LiveSceneView):
     """One plot per joint of `joints` (the order of the data's columns), laid out in
     `columns` (sequences of joint names; default: default_columns)."""
 
@@ -207,6 +150,9 @@ class JointPlots(pg.GraphicsLayoutWidget):
                 legend.addItem(cmd, "commanded")
                 legend.addItem(meas, "measured")
             self._cache_static(plot)
+            bounds_here = self.pitch_bound_curves if self._head and i == self._head[0] else ()
+            self.add_layer(plot.getViewBox(), bounds_here + (cmd, meas),
+                           over=(plot.legend,) if plot.legend is not None else ())
             self.plots.append(plot)
             self.commanded_curves.append(cmd)
             self.measured_curves.append(meas)
@@ -231,8 +177,6 @@ class JointPlots(pg.GraphicsLayoutWidget):
         """Axes and titles repaint from a pixmap: their text would be laid out and drawn again
         at every redraw of a curve under them (Qt repaints whatever the dirty area holds)."""
         items = [plot.getAxis(name) for name in ("left", "bottom")] + [plot.titleLabel]
-        if plot.legend is not None:
-            items.append(plot.legend)
         for item in items:
             item.setCacheMode(QGraphicsItem.DeviceCoordinateCache)
 
@@ -244,10 +188,12 @@ class JointPlots(pg.GraphicsLayoutWidget):
     def update_data(self, now, commanded, measured):
         """Redraw from snapshots `(times, values)` of the two buffers (columns: `joints`)."""
         most = self.max_points()
+        self._changed = set()
         x, v = self._draw(self.commanded_curves, *commanded, now, most)
         self._draw(self.measured_curves, *measured, now, most)
         if self.pitch_bound_curves:
             self._draw_pitch_bounds(x, v[:, self._head[1]])
+        self.redraw_layers(sorted(self._changed))
         hit, lows, highs = self._at_limit(commanded[1])
         hit_m, lows_m, highs_m = self._at_limit(measured[1])
         # The tooltip names the range that was hit (the commanded one when both were).
@@ -278,6 +224,7 @@ class JointPlots(pg.GraphicsLayoutWidget):
                     curve.setData([], [])
                     curve.empty = True
                 self.curves_drawn += 2
+                self._changed.add(self._head[0])
             return
         bounds = pitch_ranges(yaw, unknown=(np.nan, np.nan))
         for curve, b in zip(curves, bounds):
@@ -286,6 +233,7 @@ class JointPlots(pg.GraphicsLayoutWidget):
             curve.setData(x[keep], b[keep], finite=bool(known.all()))
             curve.empty = False
         self.curves_drawn += 2
+        self._changed.add(self._head[0])
 
     def _draw(self, curves, t, v, now, most):
         """Draws the thinned samples; returns them `(x, v)` (x: seconds before `now`)."""
@@ -301,10 +249,12 @@ class JointPlots(pg.GraphicsLayoutWidget):
                     curve.setData([], [])
                     curve.empty = True
                     self.curves_drawn += 1
+                    self._changed.add(i)
                 continue
             curve.setData(x, v[:, i], finite=bool(full[i]))
             curve.empty = False
             self.curves_drawn += 1
+            self._changed.add(i)
         return x, v
 
     def _highlight(self, i, on):
