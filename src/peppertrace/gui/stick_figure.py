@@ -29,6 +29,8 @@ class StickFigure(QWidget):
         self.positions = None
         self.tracked = {"L": True, "R": True}
         self.message = "waiting for /peppertrace/joint_angles"
+        # It paints every pixel of itself: Qt need not paint the styled parents under it first.
+        self.setAttribute(Qt.WA_OpaquePaintEvent)
         self.setMinimumSize(200, 110)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
 

@@ -3,12 +3,13 @@ import html
 
 import cv2
 import numpy as np
-from PyQt5.QtCore import QRectF, QSize, Qt
-from PyQt5.QtGui import QColor, QImage, QPainter, QTextCursor
+from PyQt5.QtCore import QRect, QRectF, QSize, Qt
+from PyQt5.QtGui import QColor, QImage, QPainter, QRegion, QTextCursor
 from PyQt5.QtWidgets import QHBoxLayout, QLabel, QPlainTextEdit, QSizePolicy, QWidget
 
 from peppertrace.gui import model
 
+BACKGROUND = QColor("#101010")  # the feed view's, beside the frame
 LIGHT_COLOURS = {model.OK: "#2ecc40", model.BUSY: "#ffb000", model.OFF: "#5a5a5a",
                  model.ERROR: "#ff3b30", model.UNKNOWN: "#2a2a2a"}
 
@@ -91,6 +92,8 @@ def scale_to_fit(bgr, width, height):
     2-3 ms a frame, some 4% of a core at 15 fps (bench_gui --profile). OpenCV's box average
     over k x k pixels (its fast integer-factor path: no aliasing), then its bilinear resize
     (a 2x2 average at most, so no more than halving is left to it), costs a fraction of that.
+    The result is 32-bit (QImage.Format_RGB32, bytes B, G, R, 255): Qt draws that format with
+    a plain copy, where a 24-bit image is converted again at every paint.
     """
     h, w = bgr.shape[:2]
     scale = min(width / w, height / h)
@@ -98,8 +101,9 @@ def scale_to_fit(bgr, width, height):
     step = max(1, int(np.ceil(w / tw / 2.0)))
     if step > 1:
         bgr = cv2.resize(bgr, (w // step, h // step), interpolation=cv2.INTER_AREA)
-    small = cv2.resize(bgr, (tw, th), interpolation=cv2.INTER_LINEAR)
-    image = QImage(small.data, tw, th, small.strides[0], QImage.Format_BGR888)
+    small = cv2.cvtColor(cv2.resize(bgr, (tw, th), interpolation=cv2.INTER_LINEAR),
+                         cv2.COLOR_BGR2BGRA)
+    image = QImage(small.data, tw, th, small.strides[0], QImage.Format_RGB32)
     image.pixels = small  # the QImage reads these: keep them as long as it lives
     return image
 
@@ -112,6 +116,12 @@ class FeedView(QWidget):
         self.image = None
         self._pixels = self._scaled = self._scaled_for = None
         self.frames_shown = 0
+        # It paints every pixel of itself: Qt need not paint the styled parents under it first.
+        self.setAttribute(Qt.WA_OpaquePaintEvent)
+        # OpenCV's worker threads spin (sched_yield) after each of these small resizes for
+        # longer than the resize takes (bench_gui: ~1.5% of a core at 15 fps); the window's
+        # process uses OpenCV for nothing else.
+        cv2.setNumThreads(1)
         self.setMinimumSize(160, 120)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
 
@@ -137,12 +147,17 @@ class FeedView(QWidget):
 
     def paintEvent(self, event):
         p = QPainter(self)
-        p.fillRect(self.rect(), QColor("#101010"))
         if self.image is None:
+            p.fillRect(self.rect(), BACKGROUND)
             p.setPen(QColor("#8a8a8a"))
             p.drawText(self.rect(), Qt.AlignCenter | Qt.TextWordWrap,
                        "No skeletal model feed yet\n(shown while demonstrating "
                        "with a person in view)")
             return
         img = self._scaled_image()
-        p.drawImage((self.width() - img.width()) // 2, (self.height() - img.height()) // 2, img)
+        at = QRect((self.width() - img.width()) // 2, (self.height() - img.height()) // 2,
+                   img.width(), img.height())
+        # Only the bars beside the frame are filled: the frame covers the rest.
+        for bar in (QRegion(self.rect()) - QRegion(at)).rects():
+            p.fillRect(bar, BACKGROUND)
+        p.drawImage(at.topLeft(), img)
