@@ -75,3 +75,17 @@ def test_the_legend_stays_over_the_curves(qtbot):
     assert not near(img, col, row, COMMANDED)
     cover = pg.mkBrush(16, 16, 16, 200).color().alphaF()
     assert near(img, col, row, tuple(16 * cover + c * (1 - cover) for c in COMMANDED))
+
+
+def test_a_joint_at_its_limit_leaves_the_layout_alone(qtbot):
+    # The window's size for the arm plots: there a longer title once widened its column.
+    w = plot_pixels.shown(qtbot, 0.05)
+    w.resize(666, 395)
+    mids = [sum(joint_limits(j)) / 2 for j in ARM_JOINTS]
+    t, v = samples(mids, seconds=1.0)
+    drawn(w, qtbot, t, v)
+    where = [p.getViewBox().sceneBoundingRect() for p in w.plots]
+    v[-1, 3] = joint_limits(ARM_JOINTS[3])[1]
+    drawn(w, qtbot, t, v)
+    assert w.plots[3].titleLabel.text.endswith("AT LIMIT")
+    assert [p.getViewBox().sceneBoundingRect() for p in w.plots] == where

@@ -34,7 +34,7 @@ import os
 import numpy as np
 import PyQt5.QtCore  # noqa: F401  (pyqtgraph binds to the Qt already imported)
 from PyQt5.QtCore import QRectF, Qt
-from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsView
+from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsView, QSizePolicy
 
 # PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
 os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
@@ -158,7 +158,10 @@ class JointPlots(LiveSceneView):
             self.measured_curves.append(meas)
 
     def _style(self, plot, joint, last_row):
-        plot.setTitle(joint, size="8pt", color="#d0d0d0")
+        policy = plot.titleLabel.sizePolicy()
+        policy.setHorizontalPolicy(QSizePolicy.Ignored)
+        plot.titleLabel.setSizePolicy(policy)
+        self._title(plot, joint)
         plot.setMenuEnabled(False)
         plot.setMouseEnabled(x=False, y=False)
         plot.hideButtons()
@@ -171,6 +174,14 @@ class JointPlots(LiveSceneView):
         else:
             plot.getAxis("bottom").setStyle(showValues=False)
             plot.getAxis("bottom").setHeight(6)
+
+    @staticmethod
+    def _title(plot, text, color="#d0d0d0", bold=False):
+        """The title, whose length leaves the layout alone: pyqtgraph makes a title's text width
+        its plot's minimum width, so AT LIMIT would widen its column and move every plot (and
+        draw the plots' picture again, gui.plot_canvas, for each step of the re-layout)."""
+        plot.setTitle(text, size="8pt", color=color, bold=bold)
+        plot.titleLabel.setMinimumWidth(0)
 
     @staticmethod
     def _cache_static(plot):
@@ -261,9 +272,9 @@ class JointPlots(LiveSceneView):
         plot, joint = self.plots[i], self.joints[i]
         plot.getViewBox().setBackgroundColor(ALERT_BG if on else NORMAL_BG)
         if on:
-            plot.setTitle(f"{joint}  AT LIMIT", size="8pt", color="#ff6060", bold=True)
+            self._title(plot, f"{joint}  AT LIMIT", color="#ff6060", bold=True)
         else:
-            plot.setTitle(joint, size="8pt", color="#d0d0d0")
+            self._title(plot, joint)
         lo, hi = self.in_force[0][i], self.in_force[1][i]
         narrowed = " (its range at this HeadYaw)" if (lo, hi) != (self.lows[i], self.highs[i]) \
             else ""
