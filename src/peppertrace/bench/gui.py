@@ -101,6 +101,8 @@ def _bench(duration_s, layout, profile=None):
         ("gui_cpu_qt_thread (drawing; the rest is rospy's threads)",
          round(r["qt_percent"], 1), "% of one core", None),
         ("gui_curves_drawn_per_redraw", round(r["curves_per_redraw"], 1), "curves", None),
+        # The plots' still picture (gui.plot_canvas), drawn again when a highlight changes.
+        ("gui_plot_pictures_drawn", round(r["pictures_hz"], 2), "per s", None),
         ("gui_angles_received", round(r["angles_hz"], 1), "msgs/s", None),
         ("gui_joint_states_received", round(r["states_hz"], 1), "msgs/s", None),
     ]
@@ -132,7 +134,8 @@ def _child(duration_s, out, layout="window", profile=None):
         marks[name + "_qt"] = time.thread_time()
         marks[name] = (time.monotonic(), time.process_time(), window.redraw_count,
                        b.commanded.version, b.measured.version, window.feed.frames_shown,
-                       window.plots.curves_drawn + window.part_plots.curves_drawn)
+                       window.plots.curves_drawn + window.part_plots.curves_drawn,
+                       window.plots.pictures_drawn + window.part_plots.pictures_drawn)
         if profiler is not None:
             profiler.enable() if name == "start" else profiler.disable()
         if name == "end":
@@ -148,7 +151,8 @@ def _child(duration_s, out, layout="window", profile=None):
     app.processEvents()
     if profiler is not None:
         profiler.dump_stats(profile)
-    (t0, c0, r0, a0, s0, f0, d0), (t1, c1, r1, a1, s1, f1, d1) = marks["start"], marks["end"]
+    (t0, c0, r0, a0, s0, f0, d0, p0), (t1, c1, r1, a1, s1, f1, d1, p1) = (marks["start"],
+                                                                      marks["end"])
     wall = t1 - t0
     Path(out).write_text(json.dumps({
         "wall_s": wall, "redraw_hz": (r1 - r0) / wall, "cpu_percent": 100 * (c1 - c0) / wall,
@@ -157,6 +161,7 @@ def _child(duration_s, out, layout="window", profile=None):
         "feed_hz": (f1 - f0) / wall,
         "plots": marks["plots"],
         "curves_per_redraw": (d1 - d0) / max(1, r1 - r0),
+        "pictures_hz": (p1 - p0) / wall,
         "load": round(os.getloadavg()[0], 2)}))
     rospy.signal_shutdown("benchmark done")
     return 0

@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 from PyQt5.QtCore import QRectF, Qt
-from PyQt5.QtGui import QPainter, QPixmap, QTransform
+from PyQt5.QtGui import QPainter, QPixmap, QPolygonF, QTransform
 from PyQt5.QtWidgets import QStyleOptionGraphicsItem
 
 # PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
@@ -71,11 +71,10 @@ class WindowCurve(pg.PlotCurveItem):
         if x is None or len(x) < 2:
             return []
         if self._finite or (self._finite is None and np.isfinite(y).all()):
-            return [pg.functions.arrayToQPolygonF(x, y)]
+            return [_polygon(x, y)]
         ok = np.isfinite(y)
         edges = np.flatnonzero(np.diff(np.r_[False, ok, False].astype(np.int8)))
-        return [pg.functions.arrayToQPolygonF(x[a:b], y[a:b])
-                for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+        return [_polygon(x[a:b], y[a:b]) for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
 
     def paint(self, p, *args):
         """Nothing: the scene's picture is drawn without the curves."""
@@ -89,6 +88,18 @@ class WindowCurve(pg.PlotCurveItem):
         p.setPen(self.opts["pen"])
         for line in self._lines:
             p.drawPolyline(line)
+
+
+def _polygon(x, y):
+    """A QPolygonF of the points (x, y), written through a view of its memory (what
+    pyqtgraph's arrayToQPolygonF does, in fewer steps: 30 curves a redraw)."""
+    poly = QPolygonF(len(x))
+    memory = poly.data()
+    memory.setsize(16 * len(x))
+    xy = np.frombuffer(memory, np.float64).reshape(-1, 2)
+    xy[:, 0] = x
+    xy[:, 1] = y
+    return poly
 
 
 def _paint_tree(p, item, root, to_viewport, to_device):
@@ -188,10 +199,8 @@ class LiveSceneView(pg.GraphicsLayoutWidget):
             self._draw_picture()
         p = QPainter(viewport)
         region = ev.region()
-        ratio = self._picture.devicePixelRatio()
-        for r in region.rects():
-            p.drawPixmap(QRectF(r), self._picture, QRectF(r.x() * ratio, r.y() * ratio,
-                                                           r.width() * ratio, r.height() * ratio))
+        p.setClipRegion(region)     # one copy of the picture, of the dirty rectangles only
+        p.drawPixmap(0, 0, self._picture)
         p.setRenderHints(self.renderHints())
         for layer in self.layers:
             if layer.transform is None or not region.intersects(layer.rect):

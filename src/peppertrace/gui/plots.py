@@ -220,6 +220,8 @@ class JointPlots(LiveSceneView):
         """(hit, lows, highs) of the newest sample of `v` against the limits in force."""
         if not len(v):
             return np.zeros(len(self.joints), dtype=bool), self.lows, self.highs
+        if self._head is None:   # no yaw-dependent range: the plain limits, as they are
+            return at_limit(v[-1], self.lows, self.highs, self.margin), self.lows, self.highs
         lows, highs = limits_in_force(v[-1], self.joints, self.lows, self.highs)
         return at_limit(v[-1], lows, highs, self.margin), lows, highs
 
