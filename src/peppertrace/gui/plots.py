@@ -34,7 +34,7 @@ import os
 import numpy as np
 import PyQt5.QtCore  # noqa: F401  (pyqtgraph binds to the Qt already imported)
 from PyQt5.QtCore import QRectF, Qt
-from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsView, QSizePolicy
+from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsView
 
 # PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
 os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
@@ -158,9 +158,6 @@ class JointPlots(LiveSceneView):
             self.measured_curves.append(meas)
 
     def _style(self, plot, joint, last_row):
-        policy = plot.titleLabel.sizePolicy()
-        policy.setHorizontalPolicy(QSizePolicy.Ignored)
-        plot.titleLabel.setSizePolicy(policy)
         self._title(plot, joint)
         plot.setMenuEnabled(False)
         plot.setMouseEnabled(x=False, y=False)
@@ -178,10 +175,15 @@ class JointPlots(LiveSceneView):
     @staticmethod
     def _title(plot, text, color="#d0d0d0", bold=False):
         """The title, whose length leaves the layout alone: pyqtgraph makes a title's text width
-        its plot's minimum width, so AT LIMIT would widen its column and move every plot (and
-        draw the plots' picture again, gui.plot_canvas, for each step of the re-layout)."""
+        its plot's minimum and preferred width, so AT LIMIT would widen its column and move
+        every plot (and draw the plots' picture again, gui.plot_canvas, for each step of the
+        re-layout). The label keeps the widths of its first (plain) title."""
+        label = plot.titleLabel
         plot.setTitle(text, size="8pt", color=color, bold=bold)
-        plot.titleLabel.setMinimumWidth(0)
+        if not hasattr(label, "plain_width"):
+            label.plain_width = label.minimumWidth()
+        label.setMinimumWidth(label.plain_width)
+        label.setPreferredWidth(label.plain_width)
 
     @staticmethod
     def _cache_static(plot):
