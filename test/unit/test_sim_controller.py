@@ -216,3 +216,16 @@ def test_collision_limit_is_enforced_and_counted_like_the_joint_limits():
     assert all(within_limits(p[:10]) for p in pos)
     assert ctl.counters["collision_limited"] > 0
     assert pos[-1][I["LElbowYaw"]] == pytest.approx(-1.5)
+
+
+def test_step_lists_gives_step_s_numbers_as_lists_the_caller_may_keep():
+    a, b = SimController(), SimController()
+    for ctl in (a, b):
+        ctl.step(0.0)
+        ctl.accept(["LShoulderPitch", "LElbowRoll"], [(0.5, [1.0, -1.2])], now=0.0)
+    for k in range(1, 30):
+        pos, vel = a.step(k * DT)
+        lpos, lvel = b.step_lists(k * DT)
+        assert isinstance(lpos, list) and lpos == pos.tolist() and lvel == vel.tolist()
+        lpos[0] = 99.0   # the controller's own state is not the list handed out
+    assert b.positions[0] != 99.0 and b.positions.tolist() == a.positions.tolist()

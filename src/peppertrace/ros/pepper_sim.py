@@ -118,7 +118,7 @@ class PepperSim:
     def tick(self):
         now = self.clock()
         with self.lock:
-            pos, vel = self.ctl.step(now)
+            pos, vel = self.ctl.step_lists(now)
         msg = self._state
         if now:   # the stamp set in place: a new Time a tick cost more than the rest of it
             stamp = msg.header.stamp
@@ -126,8 +126,8 @@ class PepperSim:
             stamp.nsecs = int((now - stamp.secs) * 1e9)
         else:
             msg.header.stamp = rospy.Time.now()
-        msg.position = pos.tolist() + self.others
-        msg.velocity = vel.tolist() + self._zeros
+        msg.position = pos + self.others
+        msg.velocity = vel + self._zeros
         self.state_pub.publish(msg)
         self.publish_report()
 
