@@ -13,12 +13,12 @@ import warnings
 import rospy
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Header, String
-from trajectory_msgs.msg import JointTrajectory
 
 from peppertrace.core.pepper import OTHER_JOINTS_AT_REST
 from peppertrace.core.sim_controller import CONTROLLERS, JOINTS, SimController, TrajectoryRejected
 from peppertrace.io import stick_figure
 from peppertrace.ros.images import bgr_message
+from peppertrace.ros.sim_wire import FixedNamesJointState, TrajectoryCommand
 
 REPORT_MIN_INTERVAL_S = 0.2
 # Report keys that change in normal running; the others (refusals, clamps) are news.
@@ -58,7 +58,7 @@ class PepperSim:
         if cfg["stick_figure_rate_hz"] > 0:
             self.figure_pub = rospy.Publisher(cfg["stick_figure_topic"], Image, queue_size=1)
         # One message, refilled each tick (publish serialises it at once): 50 of them a second.
-        self._state = JointState(name=self.names)
+        self._state = FixedNamesJointState(self.names)
         self._zeros = [0.0] * len(self.others)
         self._clamped_untold, self._clamp_told_at = 0, -math.inf
         self._reported = None
@@ -67,24 +67,23 @@ class PepperSim:
         # rospy.get_time builds Time objects each call: a quarter of this node's CPU at 50
         # ticks and 150 commands a second. On the wall clock time.time() is the same number.
         self.clock = time.time if rospy.rostime.is_wallclock() else rospy.get_time
-        self.subs = [rospy.Subscriber(cfg[TOPIC_KEYS[part]], JointTrajectory, self.on_command,
+        # JointTrajectory connections, read into only what the controllers take.
+        self.subs = [rospy.Subscriber(cfg[TOPIC_KEYS[part]], TrajectoryCommand, self.on_command,
                                       callback_args=part, queue_size=20)
                      for part in CONTROLLERS]
 
     def on_command(self, msg, arm):
         now = self.clock()
-        points = [(p.time_from_start.to_sec(), p.positions) for p in msg.points]
-        stamp = msg.header.stamp.to_sec()
-        topic = self.cfg[TOPIC_KEYS[arm]]
         with self.lock:
             try:
-                clamped = self.ctl.accept(msg.joint_names, points, now, start=stamp, arm=arm)
+                clamped = self.ctl.accept(msg.joint_names, msg.timed_points, now,
+                                          start=msg.stamp, arm=arm)
             except TrajectoryRejected as exc:
                 rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep "
-                              "their current motion)", topic, exc)
+                              "their current motion)", self.cfg[TOPIC_KEYS[arm]], exc)
                 return
         if clamped:
-            self._warn_clamped(clamped, topic)
+            self._warn_clamped(clamped, self.cfg[TOPIC_KEYS[arm]])
 
     def _warn_clamped(self, clamped, topic):
         """At most one warning a second (a stream of 30 clamped commands a second would cost
