@@ -21,8 +21,6 @@ from peppertrace.ros.images import bgr_message
 from peppertrace.ros.sim_wire import FixedNamesJointState, TrajectoryCommand
 
 REPORT_MIN_INTERVAL_S = 0.2
-# Report keys that change in normal running; the others (refusals, clamps) are news.
-ROUTINE_COUNTS = ("received", "accepted", "speed_limited", "collision_limited", "head_limited")
 # Controller -> its config key (config/pepper_sim.yaml).
 TOPIC_KEYS = {"left": "left_command_topic", "right": "right_command_topic",
               "head": "head_command_topic", "left_hand": "left_hand_command_topic",
@@ -63,6 +61,7 @@ class PepperSim:
         self._clamped_untold, self._clamp_told_at = 0, -math.inf
         self._reported = None
         self._reported_at = 0.0
+        self._news = False   # a refusal or a clamp not yet in the report
         self._fk_warned = False
         # rospy.get_time builds Time objects each call: a quarter of this node's CPU at 50
         # ticks and 150 commands a second. On the wall clock time.time() is the same number.
@@ -78,7 +77,9 @@ class PepperSim:
             try:
                 clamped = self.ctl.accept(msg.joint_names, msg.timed_points, now,
                                           start=msg.stamp, arm=arm)
+                self._news = self._news or clamped > 0
             except TrajectoryRejected as exc:
+                self._news = True
                 rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep "
                               "their current motion)", self.cfg[TOPIC_KEYS[arm]], exc)
                 return
@@ -98,18 +99,17 @@ class PepperSim:
             self._clamped_untold, self._clamp_told_at = 0, now
 
     def publish_report(self, force=False):
-        with self.lock:
-            report = self.ctl.report()
-        if not force and report == self._reported:
-            return
         now = self.clock()
         # The counts of commands received, accepted and speed-limited grow with every
         # command (150 a second): a few updates a second tell as much, and a report each
-        # tick (JSON, latched) was a quarter of this node's CPU. A refusal or a clamp goes
-        # out at once.
-        routine = self._reported is not None and all(
-            report[k] == self._reported[k] for k in report if k not in ROUTINE_COUNTS)
-        if routine and not force and now - self._reported_at < REPORT_MIN_INTERVAL_S:
+        # tick (JSON, latched) was a quarter of this node's CPU. A refusal or a clamp (news,
+        # which only a command brings) goes out at once.
+        if not force and not self._news and now - self._reported_at < REPORT_MIN_INTERVAL_S:
+            return
+        with self.lock:
+            report = self.ctl.report()
+            self._news = False
+        if not force and report == self._reported:
             return
         self._reported, self._reported_at = report, now
         self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
