@@ -4,6 +4,7 @@ Thin shell around peppertrace.core.sim_controller: trajectories in, /joint_state
 `rate_hz`, a latched JSON report of what was refused, clamped and speed-limited, and a stick
 figure image. Its parameters are the keys of config/pepper_sim.yaml (private namespace).
 """
+import collections
 import json
 import math
 import threading
@@ -63,6 +64,7 @@ class PepperSim:
         self._reported_at = 0.0
         self._news = False   # a refusal or a clamp not yet in the report
         self._fk_warned = False
+        self._inbox = collections.deque()   # (time received, command, controller)
         # rospy.get_time builds Time objects each call: a quarter of this node's CPU at 50
         # ticks and 150 commands a second. On the wall clock time.time() is the same number.
         self.clock = time.time if rospy.rostime.is_wallclock() else rospy.get_time
@@ -72,18 +74,35 @@ class PepperSim:
                      for part in CONTROLLERS]
 
     def on_command(self, msg, arm):
-        now = self.clock()
-        with self.lock:
+        """Note the command and when it came; the next tick takes it (_take_commands)."""
+        self._inbox.append((self.clock(), msg, arm))
+
+    def _take_commands(self):
+        """The commands received since the last tick, in the order they came, each at the
+        time it came: the same plans as taking each on arrival (positions change only in a
+        tick's step), with the work in this one thread. Five receiving threads, each
+        simulating its own command, woke together 30 times a second and contended for the
+        GIL: that cost more than the simulation. Under self.lock; returns what to log."""
+        refused, clamps = [], []
+        inbox = self._inbox
+        while inbox:
+            now, msg, arm = inbox.popleft()
             try:
                 clamped = self.ctl.accept(msg.joint_names, msg.timed_points, now,
                                           start=msg.stamp, arm=arm)
-                self._news = self._news or clamped > 0
             except TrajectoryRejected as exc:
-                self._news = True
-                rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep "
-                              "their current motion)", self.cfg[TOPIC_KEYS[arm]], exc)
-                return
-        if clamped:
+                refused.append((arm, exc))
+                continue
+            if clamped:
+                clamps.append((arm, clamped))
+        self._news = self._news or bool(refused or clamps)
+        return refused, clamps
+
+    def _tell(self, refused, clamps):
+        for arm, exc in refused:
+            rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep their "
+                          "current motion)", self.cfg[TOPIC_KEYS[arm]], exc)
+        for arm, clamped in clamps:
             self._warn_clamped(clamped, self.cfg[TOPIC_KEYS[arm]])
 
     def _warn_clamped(self, clamped, topic):
@@ -116,8 +135,13 @@ class PepperSim:
 
     def tick(self):
         now = self.clock()
+        told = None
         with self.lock:
+            if self._inbox:
+                told = self._take_commands()
             pos, vel = self.ctl.step_lists(now)
+        if told:
+            self._tell(*told)
         msg = self._state
         if now:   # the stamp set in place: a new Time a tick cost more than the rest of it
             stamp = msg.header.stamp
