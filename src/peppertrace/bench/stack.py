@@ -5,7 +5,9 @@
 - demonstration recorder: idle (not connected) while those camera frames arrive;
 - simulated Pepper: /joint_states at 50 Hz while each of its five controllers (both arms,
   the head, both hands) gets a command at 30 Hz, as during a demonstration (nobody looks at
-  its stick figure).
+  its stick figure);
+- beside it, bench/ros_floor.py: the same subscriptions, the same /joint_states publishing
+  and the same commands, nothing simulated: rospy's share, the floor under pepper_sim's.
 CPU time of each node's process (all threads) over `seconds` after a warm-up, from
 /proc/<pid>/stat: fairly independent of other users of the machine, whose load is printed
 beside the figures. Runs in a child process (rospy allows one node per process).
@@ -156,6 +158,15 @@ def _stack_rows(seconds=10.0):
                       ">= 49"),
                      (f"pepper_sim cpu at 50 Hz (load {load})", pct, "% core",
                       TARGETS["pepper_sim"])]
+            _stop(sim)
+            floor = _start([sys.executable, "-m", "peppertrace.bench.ros_floor",
+                            "__name:=ros_floor"], env, Path(tmp) / "ros_floor.log")
+            procs.append(floor)
+            floor_pct, _, floor_load = _measure(_wait_pid("/ros_floor", floor), None, seconds)
+            rows += [(f"  rospy alone on the same topics, nothing simulated (load {floor_load})",
+                      floor_pct, "% core", None),
+                     ("  pepper_sim above it: the simulation", round(pct - floor_pct, 1),
+                      "% core", None)]
         finally:
             stop.set()
             for p in reversed(procs):
