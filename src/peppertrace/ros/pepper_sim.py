@@ -4,6 +4,7 @@ Thin shell around peppertrace.core.sim_controller: trajectories in, /joint_state
 `rate_hz`, a latched JSON report of what was refused, clamped and speed-limited, and a stick
 figure image. Its parameters are the keys of config/pepper_sim.yaml (private namespace).
 """
+import collections
 import json
 import math
 import threading
@@ -13,16 +14,14 @@ import warnings
 import rospy
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Header, String
-from trajectory_msgs.msg import JointTrajectory
 
 from peppertrace.core.pepper import OTHER_JOINTS_AT_REST
 from peppertrace.core.sim_controller import CONTROLLERS, JOINTS, SimController, TrajectoryRejected
 from peppertrace.io import stick_figure
 from peppertrace.ros.images import bgr_message
+from peppertrace.ros.sim_wire import FixedNamesJointState, TrajectoryCommand
 
 REPORT_MIN_INTERVAL_S = 0.2
-# Report keys that change in normal running; the others (refusals, clamps) are news.
-ROUTINE_COUNTS = ("received", "accepted", "speed_limited", "collision_limited", "head_limited")
 # Controller -> its config key (config/pepper_sim.yaml).
 TOPIC_KEYS = {"left": "left_command_topic", "right": "right_command_topic",
               "head": "head_command_topic", "left_hand": "left_hand_command_topic",
@@ -58,33 +57,53 @@ class PepperSim:
         if cfg["stick_figure_rate_hz"] > 0:
             self.figure_pub = rospy.Publisher(cfg["stick_figure_topic"], Image, queue_size=1)
         # One message, refilled each tick (publish serialises it at once): 50 of them a second.
-        self._state = JointState(name=self.names)
+        self._state = FixedNamesJointState(self.names)
         self._zeros = [0.0] * len(self.others)
         self._clamped_untold, self._clamp_told_at = 0, -math.inf
         self._reported = None
         self._reported_at = 0.0
+        self._news = False   # a refusal or a clamp not yet in the report
         self._fk_warned = False
+        self._inbox = collections.deque()   # (time received, command, controller)
         # rospy.get_time builds Time objects each call: a quarter of this node's CPU at 50
         # ticks and 150 commands a second. On the wall clock time.time() is the same number.
         self.clock = time.time if rospy.rostime.is_wallclock() else rospy.get_time
-        self.subs = [rospy.Subscriber(cfg[TOPIC_KEYS[part]], JointTrajectory, self.on_command,
+        # JointTrajectory connections, read into only what the controllers take.
+        self.subs = [rospy.Subscriber(cfg[TOPIC_KEYS[part]], TrajectoryCommand, self.on_command,
                                       callback_args=part, queue_size=20)
                      for part in CONTROLLERS]
 
     def on_command(self, msg, arm):
-        now = self.clock()
-        points = [(p.time_from_start.to_sec(), p.positions) for p in msg.points]
-        stamp = msg.header.stamp.to_sec()
-        topic = self.cfg[TOPIC_KEYS[arm]]
-        with self.lock:
+        """Note the command and when it came; the next tick takes it (_take_commands)."""
+        self._inbox.append((self.clock(), msg, arm))
+
+    def _take_commands(self):
+        """The commands received since the last tick, in the order they came, each at the
+        time it came: the same plans as taking each on arrival (positions change only in a
+        tick's step), with the work in this one thread. Five receiving threads, each
+        simulating its own command, woke together 30 times a second and contended for the
+        GIL: that cost more than the simulation. Under self.lock; returns what to log."""
+        refused, clamps = [], []
+        inbox = self._inbox
+        while inbox:
+            now, msg, arm = inbox.popleft()
             try:
-                clamped = self.ctl.accept(msg.joint_names, points, now, start=stamp, arm=arm)
+                clamped = self.ctl.accept(msg.joint_names, msg.timed_points, now,
+                                          start=msg.stamp, arm=arm)
             except TrajectoryRejected as exc:
-                rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep "
-                              "their current motion)", topic, exc)
-                return
-        if clamped:
-            self._warn_clamped(clamped, topic)
+                refused.append((arm, exc))
+                continue
+            if clamped:
+                clamps.append((arm, clamped))
+        self._news = self._news or bool(refused or clamps)
+        return refused, clamps
+
+    def _tell(self, refused, clamps):
+        for arm, exc in refused:
+            rospy.logwarn("pepper_sim refused a trajectory on %s: %s (the joints keep their "
+                          "current motion)", self.cfg[TOPIC_KEYS[arm]], exc)
+        for arm, clamped in clamps:
+            self._warn_clamped(clamped, self.cfg[TOPIC_KEYS[arm]])
 
     def _warn_clamped(self, clamped, topic):
         """At most one warning a second (a stream of 30 clamped commands a second would cost
@@ -99,26 +118,30 @@ class PepperSim:
             self._clamped_untold, self._clamp_told_at = 0, now
 
     def publish_report(self, force=False):
-        with self.lock:
-            report = self.ctl.report()
-        if not force and report == self._reported:
-            return
         now = self.clock()
         # The counts of commands received, accepted and speed-limited grow with every
         # command (150 a second): a few updates a second tell as much, and a report each
-        # tick (JSON, latched) was a quarter of this node's CPU. A refusal or a clamp goes
-        # out at once.
-        routine = self._reported is not None and all(
-            report[k] == self._reported[k] for k in report if k not in ROUTINE_COUNTS)
-        if routine and not force and now - self._reported_at < REPORT_MIN_INTERVAL_S:
+        # tick (JSON, latched) was a quarter of this node's CPU. A refusal or a clamp (news,
+        # which only a command brings) goes out at once.
+        if not force and not self._news and now - self._reported_at < REPORT_MIN_INTERVAL_S:
+            return
+        with self.lock:
+            report = self.ctl.report()
+            self._news = False
+        if not force and report == self._reported:
             return
         self._reported, self._reported_at = report, now
         self.report_pub.publish(String(data=json.dumps(report, sort_keys=True)))
 
     def tick(self):
         now = self.clock()
+        told = None
         with self.lock:
-            pos, vel = self.ctl.step(now)
+            if self._inbox:
+                told = self._take_commands()
+            pos, vel = self.ctl.step_lists(now)
+        if told:
+            self._tell(*told)
         msg = self._state
         if now:   # the stamp set in place: a new Time a tick cost more than the rest of it
             stamp = msg.header.stamp
@@ -126,8 +149,8 @@ class PepperSim:
             stamp.nsecs = int((now - stamp.secs) * 1e9)
         else:
             msg.header.stamp = rospy.Time.now()
-        msg.position = pos.tolist() + self.others
-        msg.velocity = vel.tolist() + self._zeros
+        msg.position = pos + self.others
+        msg.velocity = vel + self._zeros
         self.state_pub.publish(msg)
         self.publish_report()
 
