@@ -177,3 +177,16 @@ def test_retargeter_holds_the_wrist_while_the_hand_is_tiny():
     assert third[4] == 0.0 and third[9] == 0.0
     lo, hi = JOINT_LIMITS["LWristYaw"]
     assert lo < third[4] < hi
+
+
+def test_a_hand_too_small_to_measure_is_not_confident_and_never_raises():
+    """Spans of 1e-170 m are finite and non-zero, but their product underflows to 0: the
+    cosine between them would divide by zero (hypothesis found it through landmarks_to_vector)."""
+    tiny = 1e-170
+    elbow, wrist_pt = (0.0, 0.0, 0.0), (tiny, 0.0, 0.0)
+    pinky, index = (1.3 * tiny, 0.1 * tiny, 0.0), (1.3 * tiny, -0.1 * tiny, 0.0)
+    assert wrist.hand_shape_ok(elbow, wrist_pt, pinky, index) is False
+    # The same hand at a human scale is judged on its shape.
+    m = 0.25 / tiny              # a 25 cm forearm
+    assert wrist.hand_shape_ok(elbow, [c * m for c in wrist_pt], [c * m for c in pinky],
+                               [c * m for c in index]) is True

@@ -125,7 +125,10 @@ def hand_shape_ok(elbow, wrist, pinky, index):
     ratio = 0.5 * (na + nb) / fore
     if not MIN_HAND_RATIO <= ratio <= MAX_HAND_RATIO:
         return False
-    cos = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (na * nb)
+    norms = na * nb
+    if not norms > 0.0:     # two tiny spans (1e-200 m) underflow to 0: no hand to judge
+        return False
+    cos = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / norms
     spread = math.acos(max(-1.0, min(1.0, cos)))
     return MIN_SPREAD_RAD <= spread <= MAX_SPREAD_RAD
 
