@@ -29,7 +29,9 @@ _FLOATS = {}                       # count -> struct of that many float64
 def _floats(n):
     s = _FLOATS.get(n)
     if s is None:
-        s = _FLOATS[n] = struct.Struct(f"<{n}d")
+        s = struct.Struct(f"<{n}d")
+        if n <= 64:     # a joint group's sizes; a bad message's counts are not kept
+            _FLOATS[n] = s
     return s
 
 
