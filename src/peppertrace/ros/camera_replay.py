@@ -1,5 +1,6 @@
 """The player's replay of a camera recording (a RealSense .bag) on the camera topics, and its
 guard: no live camera may publish there (two sources of frames would interleave)."""
+import time
 import xmlrpc.client
 
 import rospy
@@ -53,5 +54,24 @@ def play_camera_recording(path, roles, stopped, wait_for_subscribers, say):
             wait_for_subscribers(pubs)
             return play(source, lambda f: publish_frame(camera, f), stop=stopped)
         finally:
+            let_queued_messages_out(pubs.values())
             for pub in pubs.values():
                 pub.unregister()
+
+
+def let_queued_messages_out(publishers, timeout_s=1.0, grace_s=0.05):
+    """Wait (up to ``timeout_s``) until rospy's send queues of ``publishers`` are empty.
+
+    Unregistering a publisher closes its connections with whatever their sending threads
+    have not written yet: a replay's last frame (its colour image, published last) was lost
+    on a loaded machine. rospy has no flush; its QueuedConnection keeps the unsent messages
+    in ``_queue``, and ``grace_s`` covers the write its thread has just taken from there.
+    """
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        queued = [c for pub in publishers for c in getattr(pub.impl, "connections", [])
+                  if getattr(c, "_queue", None)]
+        if not queued:
+            break
+        time.sleep(0.01)
+    time.sleep(grace_s)
