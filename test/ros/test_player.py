@@ -192,6 +192,11 @@ def test_a_realsense_recording_plays_as_the_camera(rospy_node, tmp_path):
         assert rec.camera_recording and not rec.commands_arms
         player.start(rec)
         assert posted.get(timeout=30) == "replay_finished"
+        # Its publishers stay (unregistered, they would drop the frames not yet sent).
+        assert "/camera/color/image_raw" in [t for t, _ in rospy_node.get_published_topics()]
+        deadline = time.monotonic() + 10
+        while len(got["color"]) < 8 and time.monotonic() < deadline:
+            time.sleep(0.05)
         time.sleep(0.3)
     finally:
         for s in subs:

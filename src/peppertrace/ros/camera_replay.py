@@ -1,6 +1,5 @@
 """The player's replay of a camera recording (a RealSense .bag) on the camera topics, and its
 guard: no live camera may publish there (two sources of frames would interleave)."""
-import time
 import xmlrpc.client
 
 import rospy
@@ -40,38 +39,19 @@ def _alive(node):
         return False
 
 
-def play_camera_recording(path, roles, stopped, wait_for_subscribers, say):
-    """Publish the recording's frames on the camera roles' topics at their pace (until
-    ``stopped()``), as the video driver does; returns the frames played."""
-    from peppertrace.ros.camera_publisher import CameraPublisher
+def play_camera_recording(path, camera, stopped, wait_for_subscribers, say):
+    """Publish the recording's frames through ``camera`` (a CameraPublisher on the camera
+    roles' topics) at their pace (until ``stopped()``), as the video driver does; returns the
+    frames played.
+
+    The caller keeps ``camera`` for its next replay rather than unregistering it here: rospy
+    drops what a publisher's sending thread has not written yet when it is unregistered, and
+    a replay's last colour image (published last) was lost that way on a loaded machine.
+    """
     from peppertrace.ros.realsense_bag import open_recording
     from peppertrace.ros.video_driver import play, publish_frame
     with open_recording(path) as source:
-        camera = CameraPublisher(roles["color"], roles["depth"], roles["color_info"])
-        say(f"playing the camera recording {source.describe()} on {roles['color']}")
-        pubs = {"color": camera.color, "depth": camera.depth, "info": camera.info}
-        try:
-            wait_for_subscribers(pubs)
-            return play(source, lambda f: publish_frame(camera, f), stop=stopped)
-        finally:
-            let_queued_messages_out(pubs.values())
-            for pub in pubs.values():
-                pub.unregister()
-
-
-def let_queued_messages_out(publishers, timeout_s=1.0, grace_s=0.05):
-    """Wait (up to ``timeout_s``) until rospy's send queues of ``publishers`` are empty.
-
-    Unregistering a publisher closes its connections with whatever their sending threads
-    have not written yet: a replay's last frame (its colour image, published last) was lost
-    on a loaded machine. rospy has no flush; its QueuedConnection keeps the unsent messages
-    in ``_queue``, and ``grace_s`` covers the write its thread has just taken from there.
-    """
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        queued = [c for pub in publishers for c in getattr(pub.impl, "connections", [])
-                  if getattr(c, "_queue", None)]
-        if not queued:
-            break
-        time.sleep(0.01)
-    time.sleep(grace_s)
+        say(f"playing the camera recording {source.describe()} on {camera.color.resolved_name}")
+        wait_for_subscribers({"color": camera.color, "depth": camera.depth,
+                              "info": camera.info})
+        return play(source, lambda f: publish_frame(camera, f), stop=stopped)

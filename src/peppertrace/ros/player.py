@@ -30,6 +30,7 @@ from peppertrace.core.replay import (ARMS, TRAJECTORY, Recording, arm_vectors, r
 from peppertrace.core.replay_safety import PARTS, ReplaySafety
 from peppertrace.ros.bag_info import bag_summary
 from peppertrace.ros.player_io import trajectory_first, wait_for_subscribers
+from peppertrace.ros.camera_publisher import CameraPublisher
 from peppertrace.ros.camera_replay import check_no_live_camera, play_camera_recording
 from peppertrace.ros.realsense_bag import is_realsense_recording
 
@@ -78,6 +79,7 @@ class BagPlayer(Player):
         self._stop = threading.Event()
         self._arm_pubs = {}
         self._sub = None
+        self._camera = None         # the camera replay's CameraPublisher, made at the first
 
     # --- Component -------------------------------------------------------------------
     def setup(self, post):
@@ -90,6 +92,10 @@ class BagPlayer(Player):
         if self._sub is not None:
             self._sub.unregister()
             self._sub = None
+        if self._camera is not None:
+            for pub in (self._camera.color, self._camera.depth, self._camera.info):
+                pub.unregister()
+            self._camera = None
 
     def _on_joint_states(self, msg):
         now = time.monotonic()
@@ -323,7 +329,10 @@ class BagPlayer(Player):
         return True
 
     def _play_camera(self, recording):
-        n = play_camera_recording(recording.paths[0], self.roles, self._stop.is_set,
+        if self._camera is None:   # kept from then on (camera_replay: nothing cut off)
+            self._camera = CameraPublisher(self.roles["color"], self.roles["depth"],
+                                           self.roles["color_info"])
+        n = play_camera_recording(recording.paths[0], self._camera, self._stop.is_set,
                                   lambda pubs: wait_for_subscribers(pubs, self.connect_wait_s,
                                                                     self._stop),
                                   lambda text: self.display("INFO", COMPONENT, text))
