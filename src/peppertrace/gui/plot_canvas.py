@@ -12,16 +12,11 @@ it, clipped and placed as the scene would (the view box's clip, its data transfo
 scene draws over the curves (a legend in the plot) are hidden in the scene and drawn from
 their own picture after the curves, so the result is the same pixels.
 """
-import os
-
 import numpy as np
+import pyqtgraph as pg
 from PyQt5.QtCore import QRectF, Qt
-from PyQt5.QtGui import QPainter, QPixmap, QPolygonF, QTransform
+from PyQt5.QtGui import QPainter, QPixmap, QTransform
 from PyQt5.QtWidgets import QStyleOptionGraphicsItem
-
-# PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
-os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
-import pyqtgraph as pg  # noqa: E402
 
 
 class WindowCurve(pg.PlotCurveItem):
@@ -71,10 +66,11 @@ class WindowCurve(pg.PlotCurveItem):
         if x is None or len(x) < 2:
             return []
         if self._finite or (self._finite is None and np.isfinite(y).all()):
-            return [_polygon(x, y)]
+            return [pg.functions.arrayToQPolygonF(x, y)]
         ok = np.isfinite(y)
         edges = np.flatnonzero(np.diff(np.r_[False, ok, False].astype(np.int8)))
-        return [_polygon(x[a:b], y[a:b]) for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+        return [pg.functions.arrayToQPolygonF(x[a:b], y[a:b])
+                for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
 
     def paint(self, p, *args):
         """Nothing: the scene's picture is drawn without the curves."""
@@ -88,18 +84,6 @@ class WindowCurve(pg.PlotCurveItem):
         p.setPen(self.opts["pen"])
         for line in self._lines:
             p.drawPolyline(line)
-
-
-def _polygon(x, y):
-    """A QPolygonF of the points (x, y), written through a view of its memory (what
-    pyqtgraph's arrayToQPolygonF does, in fewer steps: 30 curves a redraw)."""
-    poly = QPolygonF(len(x))
-    memory = poly.data()
-    memory.setsize(16 * len(x))
-    xy = np.frombuffer(memory, np.float64).reshape(-1, 2)
-    xy[:, 0] = x
-    xy[:, 1] = y
-    return poly
 
 
 def _paint_tree(p, item, root, to_viewport, to_device):

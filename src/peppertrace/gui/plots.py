@@ -29,21 +29,16 @@ Drawing at 30 redraws/s on a shared 2-core machine (bench_gui, target 25% of a c
 - the view is opaque (the scene paints all of it), and Qt neither saves the painter around
   each item nor pads dirty rectangles for antialiasing (off): the same pixels, less work.
 """
-import os
-
 import numpy as np
 import PyQt5.QtCore  # noqa: F401  (pyqtgraph binds to the Qt already imported)
+import pyqtgraph as pg
 from PyQt5.QtCore import QRectF, Qt
 from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsView
 
-# PyQt6 is installed too (Debian); pyqtgraph would pick it when imported first.
-os.environ.setdefault("PYQTGRAPH_QT_LIB", "PyQt5")
-import pyqtgraph as pg  # noqa: E402
-
-from peppertrace.core.pepper import ARM_JOINTS, joint_limits  # noqa: E402
-from peppertrace.core.head_limits import pitch_ranges  # noqa: E402
-from peppertrace.gui.buffers import at_limit, limits_in_force  # noqa: E402
-from peppertrace.gui.plot_canvas import LiveSceneView, WindowCurve  # noqa: E402
+from peppertrace.core.pepper import ARM_JOINTS, joint_limits
+from peppertrace.core.head_limits import pitch_ranges
+from peppertrace.gui.buffers import at_limit, limits_in_force
+from peppertrace.gui.plot_canvas import LiveSceneView, WindowCurve
 
 # One-pixel cosmetic pens: a thicker line is stroked as a polygon, which more than doubles
 # the GUI's CPU use at 30 redraws a second (bench_gui).
