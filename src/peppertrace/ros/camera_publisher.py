@@ -38,6 +38,15 @@ class CameraPublisher:
         self.depth = rospy.Publisher(depth_topic, Image, queue_size=2)
         self.info = rospy.Publisher(info_topic, CameraInfo, queue_size=2, latch=latch_info)
 
+    @property
+    def publishers(self):
+        """{"color", "depth", "info": rospy.Publisher}."""
+        return {"color": self.color, "depth": self.depth, "info": self.info}
+
+    def close(self):
+        for pub in self.publishers.values():
+            pub.unregister()
+
     def wait_for_subscribers(self, wait_s, depth_too=False):
         """Wait up to `wait_s` for a subscriber (to both images with `depth_too`), so the
         first frames are not lost; True when one came."""

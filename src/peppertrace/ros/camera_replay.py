@@ -52,6 +52,5 @@ def play_camera_recording(path, camera, stopped, wait_for_subscribers, say):
     from peppertrace.ros.video_driver import play, publish_frame
     with open_recording(path) as source:
         say(f"playing the camera recording {source.describe()} on {camera.color.resolved_name}")
-        wait_for_subscribers({"color": camera.color, "depth": camera.depth,
-                              "info": camera.info})
+        wait_for_subscribers(camera.publishers)
         return play(source, lambda f: publish_frame(camera, f), stop=stopped)

@@ -79,7 +79,7 @@ class BagPlayer(Player):
         self._stop = threading.Event()
         self._arm_pubs = {}
         self._sub = None
-        self._camera = None         # the camera replay's CameraPublisher, made at the first
+        self._camera = None         # camera replays' CameraPublisher, kept once made
 
     # --- Component -------------------------------------------------------------------
     def setup(self, post):
@@ -93,8 +93,7 @@ class BagPlayer(Player):
             self._sub.unregister()
             self._sub = None
         if self._camera is not None:
-            for pub in (self._camera.color, self._camera.depth, self._camera.info):
-                pub.unregister()
+            self._camera.close()
             self._camera = None
 
     def _on_joint_states(self, msg):
