@@ -36,14 +36,13 @@ from peppertrace.core.sim_trajectory import (  # noqa: F401
     ARMS, CONTROLLERS, JOINT_INDEX, JOINTS, TrajectoryRejected, check_trajectory,
     validate_trajectory)
 
-_INDEX = JOINT_INDEX
 START = {**{n: OTHER_JOINTS_AT_REST[n] for n in JOINTS if n in OTHER_JOINTS_AT_REST},
          **REST_POSTURE}
-_YAW, _PITCH = _INDEX["HeadYaw"], _INDEX["HeadPitch"]
+_YAW, _PITCH = JOINT_INDEX["HeadYaw"], JOINT_INDEX["HeadPitch"]
 # Rounding in the float arithmetic of a plan that is exactly at the limit is not a violation.
 _SPEED_TOLERANCE = 1e-9
 # (yaw index, roll index, sign) of the elbow collision limit, as the command rule has it.
-_PAIRS = [(_INDEX[y], _INDEX[r], s) for y, r, s in COLLISION_PAIRS]
+_PAIRS = [(JOINT_INDEX[y], JOINT_INDEX[r], s) for y, r, s in COLLISION_PAIRS]
 _EDGE = math.nextafter(COLLISION_ELBOW_YAW, 0.0)
 
 
@@ -146,7 +145,7 @@ class SimController:
         collision pairs they touch as (yaw index, roll index, sign, yaw column or None, roll
         column or None) and the head's (pitch column, yaw column or None) or None. Kept: a
         stream names the same joints each time."""
-        idx = [_INDEX[n] for n in names]
+        idx = [JOINT_INDEX[n] for n in names]
         col = {j: c for c, j in enumerate(idx)}
         pairs = [(y, r, sign, col.get(y), col.get(r)) for y, r, sign in _PAIRS
                  if y in col or r in col]
