@@ -199,6 +199,33 @@ def test_demonstrate_record_and_replay_on_the_simulated_pepper(rospy_node, rosco
     assert report["refused"] == 0 and report["clamped"] == 0, report
 
 
+def receipt_times(bag_path):
+    with rosbag.Bag(str(bag_path)) as bag:
+        return [t.to_sec() for _, _, t in bag.read_messages()]
+
+
+def message_count(bag_path):
+    with rosbag.Bag(str(bag_path)) as bag:
+        return bag.get_message_count()
+
+
+def assert_commands_grouped_by_frame(parts, angles_bag):
+    """The report's grouping of the parts' messages into commands, against the frames they
+    came from: the skeletal model sends one /peppertrace/joint_angles message per command,
+    stamped with its camera frame. Compared where every bag was recording, a margin inside."""
+    from peppertrace.core.quality import command_times
+    from peppertrace.ros.gesture_source import motion_of_paths
+    windows = [(t[0], t[-1]) for t in map(receipt_times, [*parts, angles_bag])]
+    lo, hi = max(w[0] for w in windows) + 0.1, min(w[1] for w in windows) - 0.1
+    assert hi - lo > 1.0, windows
+    frames = [t for t in receipt_times(angles_bag) if lo <= t <= hi]
+    motion, _ = motion_of_paths(parts)
+    start = min(w[0] for w in windows[:-1])     # the motion's times count from its first
+    commands = [t for t in command_times(motion.tracks) + start if lo <= t <= hi]
+    # A command at either edge can fall on the other side of it in the other stream.
+    assert abs(len(commands) - len(frames)) <= 2, (len(commands), len(frames))
+
+
 @pytest.mark.parametrize("robot", ["sim", "naoqi"])
 def test_quick_demo_writes_a_complete_report(tmp_path, robot):
     """`python -m peppertrace.showcase.run --quick`: its own roscore, every summary key, the PNGs;
@@ -233,14 +260,16 @@ def test_quick_demo_writes_a_complete_report(tmp_path, robot):
     assert summary["quality"]["duration_s"] == quality["duration_s"] > 0
     assert 0 < quality["tracked_share"] <= 1
     # The live commands carry stamp 0 (pepper_dcm: start now), so the report groups the parts'
-    # messages (arms, head, hands) by time: each bag's messages are distinct commands, and
-    # starting and stopping can cut only the first and the last command between its parts.
-    counts = []
-    for b in summary["recording_bags"]:
-        if "_controller_command" in b:
-            with rosbag.Bag(str(out / b)) as bag:
-                counts.append(bag.get_message_count())
-    assert len(counts) >= 2 and max(counts) <= quality["commands"] <= max(counts) + 2, counts
+    # messages (arms, head, hands) by time. Every part's bag is a `rosbag record` of its own,
+    # and each starts once it is connected: under load up to half a second apart, so the
+    # recording holds more commands than its busiest part (some of its first commands have
+    # only the parts that were connected early).
+    parts = [out / b for b in summary["recording_bags"] if "_controller_command" in b]
+    counts = [message_count(b) for b in parts]
+    assert len(counts) >= 2 and max(counts) <= quality["commands"] <= sum(counts), counts
+    angles = [out / b for b in summary["recording_bags"] if "joint_angles" in b]
+    assert len(angles) == 1, summary["recording_bags"]
+    assert_commands_grouped_by_frame(parts, angles[0])
     bags = [out / b for b in summary["recording_bags"]]
     assert bags and all(b.is_file() and b.suffix == ".bag" for b in bags)
     assert (out / "logs").is_dir() and (out / "run.bag").is_file()
