@@ -185,13 +185,3 @@ def test_a_probe_with_one_slow_frame_goes_on():
     times = iter([0.038] * 12 + [0.080, 0.022, 0.080] + [0.022] * 40)
     used = feed(ch, clock, lambda n: next(times), 50)
     assert ch.kept == 2 and used[-10:] == [2] * 10
-
-
-def test_moderate_load_moves_to_one_thread_at_once_whatever_the_back_off():
-    """The back-off between checks (here a minute from the first) holds back probes of more
-    threads; load that comes (two threads twice as slow, under give_up) must not wait."""
-    ch, clock = chooser(recheck_s=(60.0, 60.0))
-    feed(ch, clock, IDLE, 100)
-    assert ch.current == 2 and clock.t < 10.0
-    used = feed(ch, clock, {1: 0.040, 2: 0.045}, 60)
-    assert ch.current == 1 and 2 not in used[30:], used

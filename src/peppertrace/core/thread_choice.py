@@ -15,8 +15,7 @@ machine runs at the moment, so it is measured, never guessed from the load:
   row take over ``give_up`` times it, the counts that could now win are measured again:
   fewer threads when it got slower (load came), more when it got faster (load went); more
   load never makes more threads win. A steady machine is never probed, so the steady state
-  pays nothing. A drift to slower is acted on at once; the back-off below holds back only
-  the probes of more threads and the retries;
+  pays nothing;
 - a probe of another count gives up at its first frame slower than ``give_up`` times the
   best median so far (twice that for the ``settle`` frames), so a hopeless probe on busy
   cores costs one frame; three frames in a row slower than ``slower`` times it end the
@@ -101,17 +100,13 @@ class ThreadChooser:
         if fewer and len(self._times) >= 3 and \
                 min(self._times[-3:]) > self.give_up * self.baseline:
             return self._recheck(median(self._times[-3:]), fewer)
-        if len(self._times) < self.window:
+        if len(self._times) < self.window or self._clock() < self._next_check:
             return self.current
         med = median(self._times)
-        # Load that came is looked at at once, whatever the back-off: the probe is of fewer
-        # threads, whose frames stay predictable under load, so even a lost one costs little.
-        if med > (1 + self.drift) * self.baseline and fewer:
-            return self._recheck(med, fewer)
-        if self._clock() < self._next_check:
-            return self.current
         if self._retry:
             return self._recheck(med, fewer + more)
+        if med > (1 + self.drift) * self.baseline and fewer:
+            return self._recheck(med, fewer)
         if med < self.baseline / (1 + self.drift) and more:
             return self._recheck(med, more)
         return self.current
