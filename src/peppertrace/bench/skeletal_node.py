@@ -13,7 +13,10 @@ the better one:
 - the node's work outside inference (its status "overhead", core.stage_timing): < 10%;
 - the thread chooser (core.thread_choice) against fixed thread counts, as the node's
   capacity (1 / per-frame work): on the machine as it is against a fixed 2 threads, and with
-  a CPU burner (one busy process this benchmark starts) against a fixed 1 thread: >= 0.95.
+  a CPU burner (one busy process this benchmark starts once the node runs, so the chooser
+  has to notice it) against a fixed 1 thread: >= 0.95. Fresh nodes of each, alternated for
+  ``--compare-rounds`` rounds, compared by their medians: single runs of the same node
+  differ by up to 10% on a shared 2-core machine.
 
 Timings on a shared machine mean little alone: the load average and the CPU of the node, the
 feeder and the rest of the machine are printed with them. ``python -m
@@ -161,7 +164,7 @@ def measure(feeder, node, imgs, size, fps, seconds, enc, warmup_s=2.0):
     done = max(d["processed"], 1)
     return {"sent": sent, "wall": wall, **d, "fps": d["processed"] / wall,
             "work_ms": 1000.0 * d["work_s"] / done, "infer_ms": 1000.0 * d["inference_s"] / done,
-            "lat": lat, "stage_s": stage_s, "status": after,
+            "lat": lat, "stage_s": stage_s, "status": after, "status_before": before,
             "feed_fps": (feeder.feed_images - feed0) / wall,
             "cpu": tuple(round(100.0 * c / wall, 1) for c in (node_cpu, feeder_cpu, others))}
 
@@ -200,13 +203,17 @@ def node_rows(tag, m, fps, alone, long):
 
 
 class Node:
-    """One skeletal_model node process with the given private parameters."""
+    """One skeletal_model node process with the given private parameters.
+
+    Each has a node name of its own: private parameters stay on the master after their node
+    ends, and a chooser node started under a fixed node's name ran with its fixed count."""
 
     def __init__(self, env, tmp, feeder, name, *params):
         self.log = open(Path(tmp) / f"skeletal_{name}.log", "w")
         self.proc = subprocess.Popen(
             [sys.executable, str(REPO / "nodes" / "skeletal_model"), "_start_enabled:=true",
-             *params], env=env, stdout=self.log, stderr=subprocess.STDOUT,
+             *params, f"__name:=skeletal_model_{name}"], env=env, stdout=self.log,
+            stderr=subprocess.STDOUT,
             start_new_session=True)
         self.pid = self.proc.pid
         feeder.status.clear()
@@ -228,8 +235,8 @@ def _burner():
     return subprocess.Popen([sys.executable, "-c", BURN], start_new_session=True)
 
 
-def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0, bgr=False,
-                models=None):
+def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, compare_rounds=3,
+                fps=30.0, bgr=False, models=None):
     from peppertrace.io.pose import available_models, usable_cores
     from ._ros import private_master
     installed = available_models()
@@ -254,7 +261,6 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0
         import rospy
         rospy.init_node("bench_skeletal", anonymous=True, disable_signals=True)
         feeder = Feeder()
-        chooser = {}
         for model, size, long in runs:
             node = Node(env, tmp, feeder, model, f"_model:={model}")
             try:
@@ -262,65 +268,83 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, fps=30.0
                 m = measure(feeder, node, frames[size], size, fps, dur, enc)
                 tag = f"skeletal node {model} {size[0]}x{size[1]} fed {fps:.0f} fps {dur:.0f} s"
                 rows += node_rows(tag, m, fps, alone[model, size], long)
-                if long and cores > 1 and compare_seconds > 0:   # the chooser's own comparison runs, same node
-                    chooser["idle"] = measure(feeder, node, frames[size], size, fps,
-                                              compare_seconds, enc)
-                    burner = _burner()
-                    try:
-                        chooser["busy"] = measure(feeder, node, frames[size], size, fps,
-                                                  compare_seconds, enc, warmup_s=4.0)
-                    finally:
-                        burner.kill()
-                        burner.wait()
-                    chooser["size"] = size
             finally:
                 node.close()
-        if chooser:
-            rows += _compare_rows(env, tmp, feeder, chooser, cores, fps, compare_seconds, enc)
+            if long and cores > 1 and compare_seconds > 0 and compare_rounds > 0:
+                rows += _compare_rows(env, tmp, feeder, frames[size], size, cores, fps,
+                                      compare_seconds, compare_rounds, enc)
     rows.append(("skeletal node bench: load average 1/5/15 min at end", _load(), "", None))
     return rows
 
 
-def _compare_rows(env, tmp, feeder, chooser, cores, fps, seconds, enc):
-    """Fixed thread counts on the same frames: 2 (all cores) as is, 1 with the burner."""
-    size = chooser["size"]
-    imgs = load_frames(int(fps * 2), size)
-    fixed = {}
-    for cond, threads in (("idle", cores), ("busy", 1)):
-        node = Node(env, tmp, feeder, f"fixed{threads}", "_model:=full",
-                    f"_inference_threads:={threads}")
-        burner = _burner() if cond == "busy" else None
+# The thread chooser against fixed counts: (condition, fixed count (0: every core), what).
+COMPARISONS = (("idle", 0, "machine as it is"), ("busy", 1, "with a CPU burner"))
+
+
+def _compare_run(env, tmp, feeder, imgs, size, fps, seconds, enc, name, params, busy):
+    """One fresh node: as it starts on the machine as it is (the chooser picks there), then,
+    when ``busy``, a CPU burner comes and the run is measured after 4 s of it."""
+    node = Node(env, tmp, feeder, name, "_model:=full", *params)
+    try:
+        warm = measure(feeder, node, imgs, size, fps, 4.0, enc) if busy else None
+        burner = _burner() if busy else None
         try:
-            fixed[cond] = measure(feeder, node, imgs, size, fps, seconds, enc,
-                                  warmup_s=4.0 if burner else 2.0)
+            return measure(feeder, node, imgs, size, fps, seconds, enc,
+                           warmup_s=4.0 if busy else 2.0), warm
         finally:
             if burner:
                 burner.kill()
                 burner.wait()
-            node.close()
+    finally:
+        node.close()
+
+
+def _compare_rows(env, tmp, feeder, imgs, size, cores, fps, seconds, rounds, enc):
+    """Chooser and fixed-count nodes on the same frames, alternated for ``rounds`` rounds
+    (one run of each is within +-10% of another of the same on this machine): the ratio of
+    the medians, and each round's."""
     rows = []
-    for cond, threads, what in (("idle", cores, "machine as it is"),
-                                ("busy", 1, "with a CPU burner")):
-        a, f = chooser[cond], fixed[cond]
-        tag = f"skeletal node full {size[0]}x{size[1]} {what}: chooser vs fixed {threads}"
+    for cond, threads, what in COMPARISONS:
+        threads = threads or cores
+        runs = {"chooser": [], "fixed": []}
+        for r in range(rounds):
+            for variant, params in (("chooser", ()), ("fixed", (f"_inference_threads:={threads}",))):
+                runs[variant].append(_compare_run(
+                    env, tmp, feeder, imgs, size, fps, seconds, enc, f"{variant}_{cond}_{r}",
+                    params, cond == "busy")[0])
+        a, f = runs["chooser"], runs["fixed"]
+        work = {k: float(np.median([m["work_ms"] for m in v])) for k, v in runs.items()}
+        fps_ = {k: float(np.median([m["fps"] for m in v])) for k, v in runs.items()}
+        tag = (f"skeletal node full {size[0]}x{size[1]} {what}: chooser vs fixed {threads}, "
+               f"median of {rounds} alternated runs")
         rows += [
-            (f"{tag} capacity (1 / per-frame work) {1000 / a['work_ms']:.1f} vs "
-             f"{1000 / f['work_ms']:.1f} fps", round(f["work_ms"] / a["work_ms"], 3), "ratio",
-             ">= 0.95"),
-            (f"{tag} processed fps {a['fps']:.1f} vs {f['fps']:.1f}",
-             round(a["fps"] / max(f["fps"], 1e-9), 3), "ratio", ">= 0.95"),
-            (f"{tag} latency p95 {_pct(a['lat'], 95)} vs {_pct(f['lat'], 95)}; rest of "
-             f"machine {a['cpu'][2]} vs {f['cpu'][2]} % core; chooser threads "
-             f"{a['status'].get('inference_threads')}", "", "", None),
+            (f"{tag} capacity (1 / per-frame work) {1000 / work['chooser']:.1f} vs "
+             f"{1000 / work['fixed']:.1f} fps; rounds "
+             + ", ".join(f"{y['work_ms'] / x['work_ms']:.2f}" for x, y in zip(a, f)),
+             round(work["fixed"] / work["chooser"], 3), "ratio", ">= 0.95"),
+            (f"{tag} processed fps {fps_['chooser']:.1f} vs {fps_['fixed']:.1f}",
+             round(fps_["chooser"] / max(fps_["fixed"], 1e-9), 3), "ratio", ">= 0.95"),
+            (f"{tag} latency p95 {_pct(np.concatenate([m['lat'] for m in a]), 95)} vs "
+             f"{_pct(np.concatenate([m['lat'] for m in f]), 95)}; chooser threads at the end "
+             f"{[m['status'].get('inference_threads') for m in a]}, switches in the runs "
+             f"{[_during(m, 'thread_switches') for m in a]}", "", "", None),
         ]
     return rows
+
+
+def _during(m, key, sub=None):
+    """How much a status counter grew over one measured run."""
+    def value(status):
+        v = status.get(key)
+        return (v or {}).get(sub, 0) if sub else (v or 0)
+    return value(m["status"]) - value(m["status_before"])
 
 
 def bench_skeletal_node():
     """The real node fed like a camera (module text); in a child process, as rospy allows
     one node per process and another benchmark may have made this one's."""
     long_s = float(os.environ.get("PEPPERTRACE_BENCH_NODE_SECONDS", LONG_S))
-    return _in_child("node", {"long_seconds": long_s}, module=__name__, timeout=900)
+    return _in_child("node", {"long_seconds": long_s}, module=__name__, timeout=1500)
 
 
 def main(argv=None):
@@ -337,14 +361,16 @@ def main(argv=None):
     parser.add_argument("--seconds", type=float, default=8.0, help="the other runs' length")
     parser.add_argument("--compare-seconds", type=float, default=10.0,
                         help="each thread-chooser comparison run's length (0: none)")
+    parser.add_argument("--compare-rounds", type=int, default=3,
+                        help="alternated chooser/fixed runs per comparison (0: none)")
     parser.add_argument("--models", nargs="+", choices=[r[0] for r in RUNS],
                         help="only these models' rows (default: every installed one)")
     parser.add_argument("--bgr", action="store_true",
                         help="send bgr8 colour (the video driver's) instead of rgb8")
     args = parser.parse_args(argv)
     os.environ.setdefault("GLOG_minloglevel", "2")
-    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds, bgr=args.bgr,
-                       models=args.models)
+    rows = _node_bench(args.long_seconds, args.seconds, args.compare_seconds,
+                       args.compare_rounds, bgr=args.bgr, models=args.models)
     # As a table (bench.__main__), not as the rows a parent reads (_child.print_rows above):
     # a local import of the same name made the --rows branch fail with UnboundLocalError.
     from peppertrace.bench.__main__ import print_rows as print_table
