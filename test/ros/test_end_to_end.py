@@ -217,8 +217,8 @@ def assert_commands_grouped_by_frame(parts, angles_bag):
     from peppertrace.ros.gesture_source import motion_of_paths
     windows = [(t[0], t[-1]) for t in map(receipt_times, [*parts, angles_bag])]
     lo, hi = max(w[0] for w in windows) + 0.1, min(w[1] for w in windows) - 0.1
-    assert hi - lo > 1.0, windows
     frames = [t for t in receipt_times(angles_bag) if lo <= t <= hi]
+    assert len(frames) >= 5, windows     # the recorders' starts ate most of the recording
     motion, _ = motion_of_paths(parts)
     start = min(w[0] for w in windows[:-1])     # the motion's times count from its first
     commands = [t for t in command_times(motion.tracks) + start if lo <= t <= hi]
