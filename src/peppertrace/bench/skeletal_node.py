@@ -286,11 +286,12 @@ def _compare_run(env, tmp, feeder, imgs, size, fps, seconds, enc, name, params, 
     when ``busy``, a CPU burner comes and the run is measured after 4 s of it."""
     node = Node(env, tmp, feeder, name, "_model:=full", *params)
     try:
-        warm = measure(feeder, node, imgs, size, fps, 4.0, enc) if busy else None
+        if busy:
+            measure(feeder, node, imgs, size, fps, 4.0, enc)
         burner = _burner() if busy else None
         try:
             return measure(feeder, node, imgs, size, fps, seconds, enc,
-                           warmup_s=4.0 if busy else 2.0), warm
+                           warmup_s=4.0 if busy else 2.0)
         finally:
             if burner:
                 burner.kill()
@@ -306,15 +307,16 @@ def _compare_rows(env, tmp, feeder, imgs, size, cores, fps, seconds, rounds, enc
     rows = []
     for cond, threads, what in COMPARISONS:
         threads = threads or cores
-        runs = {"chooser": [], "fixed": []}
+        variants = {"chooser": (), "fixed": (f"_inference_threads:={threads}",)}
+        runs = {v: [] for v in variants}
         for r in range(rounds):
-            for variant, params in (("chooser", ()), ("fixed", (f"_inference_threads:={threads}",))):
+            for variant, params in variants.items():
                 runs[variant].append(_compare_run(
                     env, tmp, feeder, imgs, size, fps, seconds, enc, f"{variant}_{cond}_{r}",
-                    params, cond == "busy")[0])
+                    params, cond == "busy"))
         a, f = runs["chooser"], runs["fixed"]
         work = {k: float(np.median([m["work_ms"] for m in v])) for k, v in runs.items()}
-        fps_ = {k: float(np.median([m["fps"] for m in v])) for k, v in runs.items()}
+        rate = {k: float(np.median([m["fps"] for m in v])) for k, v in runs.items()}
         tag = (f"skeletal node full {size[0]}x{size[1]} {what}: chooser vs fixed {threads}, "
                f"median of {rounds} alternated runs")
         rows += [
@@ -322,8 +324,8 @@ def _compare_rows(env, tmp, feeder, imgs, size, cores, fps, seconds, rounds, enc
              f"{1000 / work['fixed']:.1f} fps; rounds "
              + ", ".join(f"{y['work_ms'] / x['work_ms']:.2f}" for x, y in zip(a, f)),
              round(work["fixed"] / work["chooser"], 3), "ratio", ">= 0.95"),
-            (f"{tag} processed fps {fps_['chooser']:.1f} vs {fps_['fixed']:.1f}",
-             round(fps_["chooser"] / max(fps_["fixed"], 1e-9), 3), "ratio", ">= 0.95"),
+            (f"{tag} processed fps {rate['chooser']:.1f} vs {rate['fixed']:.1f}",
+             round(rate["chooser"] / max(rate["fixed"], 1e-9), 3), "ratio", ">= 0.95"),
             (f"{tag} latency p95 {_pct(np.concatenate([m['lat'] for m in a]), 95)} vs "
              f"{_pct(np.concatenate([m['lat'] for m in f]), 95)}; chooser threads at the end "
              f"{[m['status'].get('inference_threads') for m in a]}, switches in the runs "
