@@ -60,10 +60,11 @@ def test_head_and_hand_plots_follow_their_topics_against_their_limits(window, pu
     measured = w.part_plots.measured_curves[3]
     qtbot.waitUntil(lambda: measured.getData()[1] is not None and len(measured.getData()[1])
                     and np.isclose(measured.getData()[1][-1], 0.6), timeout=5000)
-    # The stick figure shows where the head looks and how open the left hand is.
-    qtbot.waitUntil(lambda: w.stick.positions is not None and "Gaze" in w.stick.positions,
-                    timeout=5000)
-    assert float(w.stick.positions["LHandOpen"]) == pytest.approx(0.59)
+    # The stick figure shows where the head looks and how open the left hand is. It takes
+    # the latest pose at its own redraws: one drawn before the last command came shows an
+    # earlier opening (CI once saw 0.54), the next one the last.
+    qtbot.waitUntil(lambda: w.stick.positions is not None and "Gaze" in w.stick.positions
+                    and np.isclose(float(w.stick.positions["LHandOpen"]), 0.59), timeout=5000)
 
 
 def test_which_arm_is_imitated_shows_from_status_and_events(window, publisher, qtbot):
