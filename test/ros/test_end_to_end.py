@@ -26,6 +26,7 @@ from peppertrace.core import skeletal_config
 from peppertrace.core.recorder_config import load as load_recorder_config
 from peppertrace.core.command_rule import RuleChecker
 from peppertrace.core.tracking import error_stats_deg, ideal_reference
+from peppertrace.ros.bag_info import message_count
 
 pytestmark = pytest.mark.ros
 VIDEO = REPO / ".cache" / "samples" / "pose2sim" / "videos" / "cam01.mp4"
@@ -204,20 +205,16 @@ def receipt_times(bag_path):
         return [t.to_sec() for _, _, t in bag.read_messages()]
 
 
-def message_count(bag_path):
-    with rosbag.Bag(str(bag_path)) as bag:
-        return bag.get_message_count()
-
-
 def assert_commands_grouped_by_frame(parts, angles_bag):
     """The report's grouping of the parts' messages into commands, against the frames they
     came from: the skeletal model sends one /peppertrace/joint_angles message per command,
     stamped with its camera frame. Compared where every bag was recording, a margin inside."""
     from peppertrace.core.quality import command_times
     from peppertrace.ros.gesture_source import motion_of_paths
-    windows = [(t[0], t[-1]) for t in map(receipt_times, [*parts, angles_bag])]
+    times = [receipt_times(b) for b in [*parts, angles_bag]]
+    windows = [(t[0], t[-1]) for t in times]
     lo, hi = max(w[0] for w in windows) + 0.1, min(w[1] for w in windows) - 0.1
-    frames = [t for t in receipt_times(angles_bag) if lo <= t <= hi]
+    frames = [t for t in times[-1] if lo <= t <= hi]
     assert len(frames) >= 5, windows     # the recorders' starts ate most of the recording
     motion, _ = motion_of_paths(parts)
     start = min(w[0] for w in windows[:-1])     # the motion's times count from its first
