@@ -334,12 +334,9 @@ def _compare_rows(env, tmp, feeder, imgs, size, cores, fps, seconds, rounds, enc
     return rows
 
 
-def _during(m, key, sub=None):
+def _during(m, key):
     """How much a status counter grew over one measured run."""
-    def value(status):
-        v = status.get(key)
-        return (v or {}).get(sub, 0) if sub else (v or 0)
-    return value(m["status"]) - value(m["status_before"])
+    return (m["status"].get(key) or 0) - (m["status_before"].get(key) or 0)
 
 
 def bench_skeletal_node():
