@@ -142,18 +142,17 @@ def _well_formed(k, points):
     if not points or not k:
         return None
     times, rows = [], []
-    last = 0.0
     try:
         for t, values in points:
             t = float(t)
             row = [float(v) for v in values]
             # Comparisons with nan are false: a nan time or position fails here too.
-            if len(row) != k or not (last < t if times else 0.0 <= t) or t == math.inf or not all(
-                    -math.inf < v < math.inf for v in row):
+            in_order = times[-1] < t if times else 0.0 <= t
+            if (len(row) != k or not in_order or t == math.inf
+                    or not all(-math.inf < v < math.inf for v in row)):
                 return None
             times.append(t)
             rows.append(row)
-            last = t
     except (TypeError, ValueError):
         return None
     return times, rows
