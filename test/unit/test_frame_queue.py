@@ -1,7 +1,7 @@
 """core.frame_queue.FrameQueue: the frames waiting for the skeletal model's worker."""
 import pytest
 
-from peppertrace.core.frame_queue import FrameQueue
+from peppertrace.core.frame_queue import FrameQueue, ends_before_next_frame
 
 
 def test_one_slow_frame_is_absorbed_without_a_drop():
@@ -49,3 +49,14 @@ def test_a_frame_that_waited_over_a_period_is_skipped_only_for_a_newer_one():
     q.put(("e", 0.2))
     q.put(("f", 0.233))
     assert q.take_fresh(0.5, None) == (("e", 0.2), 0)          # no camera rate yet: no skipping
+
+
+def test_work_is_allowed_only_if_it_ends_before_the_next_frame_is_due():
+    # A frame arrived at 1.000 from a 30 fps camera: the next is due at 1.0333.
+    assert ends_before_next_frame(1.020, 1.000, 30.0, 0.010)
+    assert not ends_before_next_frame(1.020, 1.000, 30.0, 0.020)
+    assert not ends_before_next_frame(1.040, 1.000, 30.0, 0.0)     # already late
+    assert ends_before_next_frame(1.020, 1.000, 15.0, 0.040)       # a slower camera leaves more
+    # Nothing known yet: allowed, so that the work is timed once.
+    assert ends_before_next_frame(1.020, 1.000, None, 0.020)
+    assert ends_before_next_frame(1.020, 1.000, 30.0, None)

@@ -202,8 +202,10 @@ def test_skeletal_pipeline_takes_the_hands_from_the_crops_when_switched_on(crops
 
 
 def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
-    """The live node passes hands_now (no camera frame waiting): refused, the frame is done
-    with Pose alone and the hands keep their Pose reading; allowed, the crop reads them."""
+    """The live node passes hands_now (it allows the hand stage's cost only if it ends before
+    the next camera frame is due): refused, the frame is done with Pose alone and the hands
+    keep their Pose reading; allowed, the crop reads them, and from then on the gate is told
+    what a read costs."""
     from peppertrace.core import skeletal_config
     from peppertrace.core.pepper import IMITATED_JOINTS
     from peppertrace.io.skeletal import SkeletalPipeline
@@ -213,11 +215,41 @@ def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
     pipe = SkeletalPipeline(cfg)
     asked = []
     try:
-        busy = pipe.process(image, 0.0, hands_now=lambda: asked.append(1) or False)
+        busy = pipe.process(image, 0.0, hands_now=lambda cost: asked.append(cost) or False)
         tried = pipe.hand_crops.counts["tried"]
-        free = pipe.process(image, 0.1, hands_now=lambda: True)
+        free = pipe.process(image, 0.1, hands_now=lambda cost: asked.append(cost) or True)
+        pipe.process(image, 0.2, hands_now=lambda cost: asked.append(cost) or False)
     finally:
         pipe.close()
-    assert asked and tried == 0 and pipe.last_stages["hands"] > 0
+    assert tried == 0 and pipe.last_stages["hands"] == 0.0
+    # Not timed before the first read; then both hands' turn (every 1): two reads' cost.
+    assert asked[:2] == [None, None]
+    assert asked[2] == pytest.approx(2 * pipe.hand_crops.read_s) and asked[2] > 0
     rhand = IMITATED_JOINTS.index("RHand")
     assert busy.command[rhand] > 0.6 and free.command[rhand] < busy.command[rhand]
+
+
+def test_the_gate_is_asked_only_on_a_hands_turn_and_told_its_cost():
+    """Each hand reads once in `every` frames, the two taking turns: on the frames between,
+    the stage costs nothing and the live gate is not asked (nor do its refusals shift the
+    turns); a refused turn is asked again on the next frame."""
+    from peppertrace.io.hand_crop import HandCropStage
+
+    class Landmarker:
+        def landmarks(self, rgb):
+            return np.zeros((21, 3))
+
+        def close(self):
+            pass
+
+    stage = HandCropStage(every=4, landmarker=Landmarker())
+    assert stage.due_s() is None                  # the left hand's turn, never timed
+    stage._timed(0.010)
+    assert stage.due_s() == pytest.approx(0.010)
+    stage._timed(0.020)                           # the newest read weighs a quarter
+    assert stage.read_s == pytest.approx(0.0125)
+    turns = []
+    for _ in range(8):
+        turns.append(stage.due_s() != 0.0)
+        stage.frame += 1
+    assert turns == [True, False, True, False] * 2

@@ -160,6 +160,8 @@ def measure(feeder, node, imgs, size, fps, seconds, enc, warmup_s=2.0):
     t0, t1 = before.get("stage_totals_s") or {}, after.get("stage_totals_s") or {}
     stage_s = {k: (t1.get(k, 0.0) - t0.get(k, 0.0)) / max(1, t1.get("frames", 0)
                                                            - t0.get("frames", 0)) for k in t1}
+    h0, h1 = before.get("hand_reads") or {}, after.get("hand_reads") or {}
+    d["hand_reads"] = {k: h1.get(k, 0) - h0.get(k, 0) for k in h1}
     lat = np.array([(a - s) * 1000 for a, s in feeder.arrivals if s >= t_start])
     done = max(d["processed"], 1)
     return {"sent": sent, "wall": wall, **d, "fps": d["processed"] / wall,
@@ -167,6 +169,13 @@ def measure(feeder, node, imgs, size, fps, seconds, enc, warmup_s=2.0):
             "lat": lat, "stage_s": stage_s, "status": after, "status_before": before,
             "feed_fps": (feeder.feed_images - feed0) / wall,
             "cpu": tuple(round(100.0 * c / wall, 1) for c in (node_cpu, feeder_cpu, others))}
+
+
+def _per_frame(reads, frames):
+    if not reads:
+        return "off"
+    n = max(frames, 1)
+    return f"{reads.get('tried', 0) / n:.2f} ({reads.get('found', 0) / n:.2f})"
 
 
 def _pct(lat, q):
@@ -197,6 +206,8 @@ def node_rows(tag, m, fps, alone, long):
         (f"{tag} threads now, switches, measured ms",
          f"{st.get('inference_threads')}, {st.get('thread_switches')}, "
          f"{(st.get('thread_choice') or {}).get('measured_ms')}", "", None),
+        (f"{tag} hand model reads per frame, tried (found); at most 2 / hand_crop_every",
+         _per_frame(m["hand_reads"], m["processed"]), "", None),
         (f"{tag} cpu node / feeder / rest of machine; feed images",
          f"{' / '.join(map(str, m['cpu']))}; {m['feed_fps']:.1f}/s", "% core", None),
     ]

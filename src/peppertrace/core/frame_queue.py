@@ -53,3 +53,13 @@ class FrameQueue:
 
     def __len__(self):
         return len(self._items)
+
+
+def ends_before_next_frame(now, arrived, rate_hz, cost_s):
+    """Whether work of ``cost_s`` seconds begun at ``now`` ends before the camera's next frame
+    is due: one period (``rate_hz``) after this frame ``arrived`` (``now``'s clock). Work that
+    ends later makes that frame wait, and the one after it if the frame is slow too (a drop).
+    An unknown rate or cost (None): True, so that the work is timed once."""
+    if not rate_hz or cost_s is None:
+        return True
+    return now + cost_s <= arrived + 1.0 / rate_hz

@@ -98,8 +98,8 @@ SCHEMA = {
                    "read each hand's openness from MediaPipe's hand landmark model on a crop "
                    "around the hand Pose found (a second model: about 0.3x Pose full's time "
                    "at hand_crop_every 4, `make bench`; the live node reads a hand only "
-                   "while no camera frame waits); false: from Pose's four hand points "
-                   "only (free, but they barely follow the fingers)"),
+                   "if the read ends before the next camera frame is due); false: from "
+                   "Pose's four hand points only (free, but they barely follow the fingers)"),
     "hand_crop_every": (int, 4, "each hand's crop is read once in this many frames, the two "
                         "hands taking turns (1: both every frame); the openness holds between",
                         positive),

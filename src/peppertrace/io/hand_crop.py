@@ -100,8 +100,11 @@ class HandCropStage:
     where the hand was not read this frame (not visible in Pose, not its turn, or no hand
     found in its crop). A hand missed is cut the next of core.hand_crop.CROP_VARIANTS' ways at
     its next read; a hand found keeps its way. `last_s`: seconds the last frame spent here;
-    `counts`: hands read (tried) and found since the start.
+    `read_s`: what one hand's read costs lately (None before the first); `counts`: hands read
+    (tried) and found since the start.
     """
+
+    READ_S_WEIGHT = 0.25   # of the newest read in `read_s`: a change of load shows in ~4
 
     def __init__(self, model="full", every=1, min_visibility=0.5, landmarker=None):
         self.every = max(1, int(every))
@@ -109,12 +112,21 @@ class HandCropStage:
         self.landmarker = landmarker or HandLandmarker(model)
         self.frame = 0
         self.last_s = 0.0
+        self.read_s = None
         self.counts = {"tried": 0, "found": 0}
         self.variant = dict.fromkeys(HAND_GROUPS, 0)
 
     def _due(self, i):
         # The two hands take turns, half a period apart.
         return (self.frame + i * (self.every // 2)) % self.every == 0
+
+    def due_s(self):
+        """What this frame's reads would cost (`read_s` for each hand whose turn it is): 0.0
+        when it is no hand's turn, None when no read has been timed yet."""
+        due = sum(self._due(i) for i in range(len(HAND_GROUPS)))
+        if not due:
+            return 0.0
+        return None if self.read_s is None else due * self.read_s
 
     def process(self, image, order, pose):
         t0 = time.perf_counter()
@@ -127,12 +139,14 @@ class HandCropStage:
                                      CROP_VARIANTS[self.variant[group]])
                 if square is None:
                     continue
+                t_read = time.perf_counter()
                 crop = cv2.warpAffine(image, crop_matrix(square), (CROP_SIDE, CROP_SIDE),
                                       flags=cv2.WARP_INVERSE_MAP | cv2.INTER_LINEAR,
                                       borderMode=cv2.BORDER_CONSTANT)
                 if order == "bgr":
                     crop = cv2.cvtColor(crop, cv2.COLOR_BGR2RGB)
                 out[group] = self.landmarker.landmarks(crop)
+                self._timed(time.perf_counter() - t_read)
                 self.counts["tried"] += 1
                 if out[group] is not None:
                     self.counts["found"] += 1
@@ -141,6 +155,10 @@ class HandCropStage:
         self.frame += 1
         self.last_s = time.perf_counter() - t0
         return out
+
+    def _timed(self, seconds):
+        w = self.READ_S_WEIGHT
+        self.read_s = seconds if self.read_s is None else (1 - w) * self.read_s + w * seconds
 
     def reset(self):
         self.frame = 0

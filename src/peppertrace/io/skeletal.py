@@ -107,9 +107,10 @@ class SkeletalPipeline:
         """Run one frame taken at time ``t`` (s). ``depth`` None selects world mode.
 
         ``order`` "rgb" when ``bgr`` is really RGB (a ROS rgb8 image: no conversion needed).
-        ``hands_now``: asked after Pose, whether the hand stage may run on this frame (the
-        live node: only while no camera frame waits; None: always). A frame without it
-        holds the hands' last reading, as a frame that is not a hand's turn.
+        ``hands_now(cost_s)``: asked after Pose when it is a hand's turn, whether the hand
+        stage may take ``cost_s`` (its recent cost; None before its first read) on this frame
+        (the live node: only if it ends before the next camera frame is due; None: always).
+        A frame without it holds the hands' last reading, and the hand reads on a later one.
         """
         arms = self.arms or self._new_arms(self.rate_hz or 15.0)
         mode = "world" if depth is None else "depth"
@@ -124,10 +125,11 @@ class SkeletalPipeline:
                                                          self.estimator.last_s)
         self.last_inference_s = inference
         hand21, t_hands = None, t1
-        if self.hand_crops is not None and pose is not None and (hands_now is None
-                                                                  or hands_now()):
-            hand21 = self.hand_crops.process(bgr, order, pose)
-            t_hands = time.perf_counter()
+        if self.hand_crops is not None and pose is not None:
+            cost = self.hand_crops.due_s()
+            if hands_now is None or cost == 0.0 or hands_now(cost):
+                hand21 = self.hand_crops.process(bgr, order, pose)
+                t_hands = time.perf_counter()
         points = None
         if pose is not None:
             if depth is None:

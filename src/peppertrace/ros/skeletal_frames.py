@@ -14,6 +14,7 @@ import time
 import rospy
 
 from ..core.camera_session import resolve_intrinsics
+from ..core.frame_queue import ends_before_next_frame
 from .images import ImageProblem, color_pixels, depth_pixels
 
 
@@ -29,11 +30,16 @@ class FrameWorker:
                 self.stats["dropped"] += 1
             self._cond.notify()
 
-    def _no_frame_waiting(self):
+    def _time_for_hands(self, cost_s):
         """The hand model (a second model, ~0.3x Pose's time) runs only in the time the
-        camera leaves: while a frame waits it would make every frame later."""
+        camera leaves: not while a frame waits, and not if it would end after the next frame
+        is due. Then that frame would wait for it: with the queue check alone, the full model
+        at 1280x720 on the 2-core machine had latency p95 52-58 ms and 1-11 drops a minute,
+        against 41-42 ms and 0-1 with this (hands read 10% less often)."""
         with self._cond:
-            return not len(self._queue)
+            if len(self._queue):
+                return False
+        return ends_before_next_frame(time.monotonic(), self._arrived, self.frame_rate(), cost_s)
 
     def processing_rate(self):
         return self.frames.processing_rate(time.monotonic(), self._enabled)
@@ -115,11 +121,12 @@ class FrameWorker:
             self.report_once("image_size", f"image could not be read ({exc})")
             return
         t_converted = time.monotonic()
+        self._arrived = received
         self._set_mode(mode)
         stamp = color.header.stamp.to_sec() or rospy.get_time()
         intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
         res = self.pipeline.process(img, stamp, depth, scale, intr, order=order,
-                                    hands_now=self._no_frame_waiting)
+                                    hands_now=self._time_for_hands)
         t_processed = time.monotonic()
         c_processed = time.thread_time()
         self.stats["processed"] += 1

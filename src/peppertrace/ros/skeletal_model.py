@@ -193,7 +193,7 @@ class SkeletalModelNode(FrameWorker):
     # --- main loop: feed, watchdog, status ----------------------------------------------------
     def status(self):
         counts = self.pipeline.counts
-        est = self.pipeline.estimator
+        est, crops = self.pipeline.estimator, self.pipeline.hand_crops
         p50, p95 = self.frames.latency_percentiles()
         return {**self.stats, "enabled": self._enabled, "mode": self.modes.mode,
                 "filter": self.pipeline.filter_name, "filtered_frames": counts["tracked"],
@@ -211,7 +211,10 @@ class SkeletalModelNode(FrameWorker):
                 # the stage totals since start for a benchmark's before/after difference.
                 "overhead": self.stages.overhead(),
                 "stage_totals_s": {**self.stages.totals, "frames": self.stages.frames},
-                "thread_choice": thread_choice(est.chooser)}
+                "thread_choice": thread_choice(est.chooser),
+                # Hands the crop stage read (tried) and found since start: how often the
+                # hands follow the hand model (it reads only in the time the camera leaves).
+                "hand_reads": dict(crops.counts) if crops else None}
 
     def spin_once(self):
         self.feed.publish(self._enabled)
