@@ -88,6 +88,9 @@ def test_status_times_every_stage_and_the_feed_is_scaled_down(roscore, rospy_nod
         choice = last["thread_choice"]
         assert choice["checks"] >= 1 and "1" in choice["measured_ms"]
         assert last["inference_threads"] in (1, len(os.sched_getaffinity(0)))
+    # 0.3 s between frames leaves the hand model time: it read hands (each once in 4 frames).
+    reads = last["hand_reads"]
+    assert 1 <= reads["tried"] <= FRAMES // 2 and 0 <= reads["found"] <= reads["tried"]
     # The feed: 320 wide, the photo's aspect, BGR like the photo, a frame's own stamp.
     img = feed[-1]
     assert (img.width, img.height, img.encoding) == (320, 212, "bgr8")
