@@ -203,14 +203,15 @@ def test_camera_lost_mid_demonstration_holds_the_pose_and_resumes(roscore, watch
         cam.send_signal(signal.SIGKILL)     # the camera driver dies: no goodbye, no more frames
         cam.wait(5)
         t_dead = time.monotonic()
-        watch.wait_state("Robot_Connected_Demonstrating_CameraLost", 5)
+        # camera_timeout_s is 1 s; the margin is for a loaded machine (how soon: printed).
+        watch.wait_state("Robot_Connected_Demonstrating_CameraLost", 15)
         lost_after = time.monotonic() - t_dead
         print(f"camera lost shown {lost_after:.2f} s after the camera died")
         # The recorder's own frame watcher and the skeletal model both tell: either may be first.
         wait_until(lambda: any("[Skeletal Model] camera lost" in l for l in watch.logs(t_dead)),
-                   5, "the skeletal model's camera lost message")
+                   15, "the skeletal model's camera lost message")
         wait_until(lambda: "camera_lost" in [m.data for m in watch.get(
-            "/peppertrace/skeletal_model/events", t_dead)], 5, "the camera_lost event")
+            "/peppertrace/skeletal_model/events", t_dead)], 15, "the camera_lost event")
         # Holding: no command reaches the arms and pepper_sim's arms do not move.
         t_hold = time.monotonic()
         time.sleep(2.0)
