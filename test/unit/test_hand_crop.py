@@ -218,13 +218,15 @@ def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
         busy = pipe.process(image, 0.0, hands_now=lambda cost: asked.append(cost) or False)
         tried = pipe.hand_crops.counts["tried"]
         free = pipe.process(image, 0.1, hands_now=lambda cost: asked.append(cost) or True)
+        read_s = pipe.hand_crops.read_s
         pipe.process(image, 0.2, hands_now=lambda cost: asked.append(cost) or False)
     finally:
         pipe.close()
     assert tried == 0 and pipe.last_stages["hands"] == 0.0
     # Not timed before the first read; then both hands' turn (every 1): two reads' cost.
     assert asked[:2] == [None, None]
-    assert asked[2] == pytest.approx(2 * pipe.hand_crops.read_s) and asked[2] > 0
+    assert asked[2] == pytest.approx(2 * read_s) and asked[2] > 0
+    assert pipe.hand_crops.read_s < read_s          # refused: relaxed (its next test)
     rhand = IMITATED_JOINTS.index("RHand")
     assert busy.command[rhand] > 0.6 and free.command[rhand] < busy.command[rhand]
 
@@ -253,3 +255,20 @@ def test_the_gate_is_asked_only_on_a_hands_turn_and_told_its_cost():
         turns.append(stage.due_s() != 0.0)
         stage.frame += 1
     assert turns == [True, False, True, False] * 2
+
+
+def test_a_slow_read_does_not_keep_the_hands_out_for_good():
+    """Only a read times the hand model again: after one slow read (60 ms) the estimate of
+    both hands' reads (every 1) is above what the camera leaves (30 ms), and each refusal
+    relaxes it until a read is let through to be timed."""
+    from peppertrace.io.hand_crop import HandCropStage
+
+    stage = HandCropStage(every=1, landmarker=object())
+    stage._timed(0.010)
+    stage._timed(0.060)
+    budget, refusals = 0.030, 0
+    while stage.due_s() > budget:
+        stage.refused()
+        refusals += 1
+        assert refusals < 20, "the hands never read again"
+    assert 3 <= refusals <= 10, refusals

@@ -105,6 +105,7 @@ class HandCropStage:
     """
 
     READ_S_WEIGHT = 0.25   # of the newest read in `read_s`: a change of load shows in ~4
+    RELAX = 0.1            # off `read_s` at each refusal (refused)
 
     def __init__(self, model="full", every=1, min_visibility=0.5, landmarker=None):
         self.every = max(1, int(every))
@@ -159,6 +160,13 @@ class HandCropStage:
     def _timed(self, seconds):
         w = self.READ_S_WEIGHT
         self.read_s = seconds if self.read_s is None else (1 - w) * self.read_s + w * seconds
+
+    def refused(self):
+        """The live gate refused this frame's reads: the cost is relaxed as by a free read.
+        Only a read times it again, so one slow read (or a busy minute) must not keep the
+        estimate, and with it every read, out for good; a too-low estimate costs one read."""
+        if self.read_s is not None:
+            self.read_s *= 1 - self.RELAX
 
     def reset(self):
         self.frame = 0

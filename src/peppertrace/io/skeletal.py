@@ -130,6 +130,8 @@ class SkeletalPipeline:
             if hands_now is None or cost == 0.0 or hands_now(cost):
                 hand21 = self.hand_crops.process(bgr, order, pose)
                 t_hands = time.perf_counter()
+            else:
+                self.hand_crops.refused()
         points = None
         if pose is not None:
             if depth is None:
