@@ -11,6 +11,10 @@ Frames: the sample video (a real person, portrait 1080x1920) letterboxed to 640x
 - ``pipeline_latency_p50/p95``: per-frame time from frame to command without queueing;
 - ``pipeline_with_hand_crops/mediapipe``: the same pipeline as configured by default (the
   hand landmark model on wrist crops, a second model: io.hand_crop, bench/hands.py).
+
+MediaPipe alone and both pipelines (each with its own graph) run over the frames one after
+the other, for three rounds; the ratios are the median of the rounds' (each round's is
+printed), so that a stretch of load on the machine does not decide them.
 """
 import json
 import sys
@@ -63,14 +67,28 @@ def _time_each(fn, frames, warmup=5):
     return np.array(times)
 
 
-def bench_skeletal(frames=60, models=None):
+def _time_rounds(fn, names, frames, rounds, warmup=5):
+    """{name: one array of per-frame seconds per round} of ``fn(name, i, frame)``: in each
+    round, every name runs over all the frames, one name after the other. Single runs of 60
+    frames differed by up to 1.5x on the shared 2-core machine (a stretch of another
+    process's load falls on one of them). Frame by frame in turn was no fairer: heavy at
+    1280x720 came out at 0.86-0.91 in three runs against 0.97-1.0 so, each graph starting
+    while the one before it had just run (its XNNPACK threads spin a while after work)."""
+    times = {name: [] for name in names}
+    for _ in range(rounds):
+        for name in names:
+            times[name].append(_time_each(lambda i, f: fn(name, i, f), frames, warmup))
+    return times
+
+
+def bench_skeletal(frames=60, models=None, rounds=3):
     """MediaPipe alone against the node's pipeline on the same frames, in a fresh child
     process: threads that other benchmarks left in this one (rospy's) stall XNNPACK's
     two-thread inference and would make the figures meaningless."""
-    return _in_child("pipeline", {"frames": frames, "models": models})
+    return _in_child("pipeline", {"frames": frames, "models": models, "rounds": rounds})
 
 
-def _pipeline_bench(frames=60, models=None):
+def _pipeline_bench(frames=60, models=None, rounds=3):
     from ..core import skeletal_config
     from ..core.depth import Intrinsics
     from peppertrace.io.pose import PoseEstimator, available_models
@@ -83,32 +101,45 @@ def _pipeline_bench(frames=60, models=None):
         tag = f"{size[0]}x{size[1]}"
         for model in models or available_models():
             cfg = skeletal_config.from_dict({"model": model})
-            with PoseEstimator(model, cfg["inference_threads"]) as est:
-                threads = est.threads
-                mp_t = _time_each(lambda i, f: est.process(f), imgs)
-            times = {}
-            for crops in (False, True):
-                pipe = SkeletalPipeline({**cfg, "hand_crops": crops})
-                pipe.reset(30.0)
-                tracked = []
-                times[crops] = _time_each(lambda i, f: tracked.append(
-                    pipe.process(f, i / 30.0, depth, 0.001, intr).tracked), imgs)
-                pipe.close()
-            pl_t = times[False]
-            mp_fps, pl_fps = 1 / np.mean(mp_t), 1 / np.mean(pl_t)
+            est = PoseEstimator(model, cfg["inference_threads"])
+            threads = est.threads
+            pipes = {crops: SkeletalPipeline({**cfg, "hand_crops": crops})
+                     for crops in (False, True)}
+            tracked = []
+
+            def run(name, i, f):
+                if name == "mediapipe":
+                    return est.process(f)
+                if i == 0:   # each round from the frames' first time again
+                    pipes[name].reset(30.0)
+                res = pipes[name].process(f, i / 30.0, depth, 0.001, intr)
+                if name is False:
+                    tracked.append(res.tracked)
+            try:
+                times = _time_rounds(run, ("mediapipe", False, True), imgs, rounds)
+            finally:
+                est.close()
+                for pipe in pipes.values():
+                    pipe.close()
+            mean = {k: np.array([np.mean(r) for r in v]) for k, v in times.items()}
+            ratios = mean["mediapipe"] / mean[False]
+            mp_fps, pl_fps = 1 / np.median(mean["mediapipe"]), 1 / np.median(mean[False])
+            pl_t = np.concatenate(times[False])
             name = f"skeletal {model} {tag} ({threads} threads)"
+            rounds_text = ", ".join(f"{r:.2f}" for r in ratios)
             rows += [
                 (f"{name} mediapipe_fps", round(mp_fps, 1), "fps", None),
                 (f"{name} pipeline_fps", round(pl_fps, 1), "fps",
                  TARGET_FPS.get(model) if size == (1280, 720) else None),
-                (f"{name} pipeline/mediapipe", round(pl_fps / mp_fps, 3), "ratio", ">= 0.9"),
+                (f"{name} pipeline/mediapipe, median of {rounds} alternated rounds "
+                 f"({rounds_text})", round(float(np.median(ratios)), 3), "ratio", ">= 0.9"),
                 (f"{name} pipeline_latency_p50", round(1000 * np.percentile(pl_t, 50), 1), "ms",
                  None),
                 (f"{name} pipeline_latency_p95", round(1000 * np.percentile(pl_t, 95), 1), "ms",
                  "< 45" if model == "full" else None),
                 (f"{name} tracked", round(float(np.mean(tracked)), 3), "fraction", None),
                 (f"{name} pipeline_with_hand_crops/mediapipe",
-                 round(float(np.mean(mp_t) / np.mean(times[True])), 3), "ratio", None),
+                 round(float(np.median(mean["mediapipe"] / mean[True])), 3), "ratio", None),
             ]
     return rows
 
