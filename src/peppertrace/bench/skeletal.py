@@ -72,7 +72,7 @@ def _time_rounds(fn, names, frames, rounds, warmup=5):
     round, every name runs over all the frames, one name after the other. Single runs of 60
     frames differed by up to 1.5x on the shared 2-core machine (a stretch of another
     process's load falls on one of them). Frame by frame in turn was no fairer: heavy at
-    1280x720 came out at 0.86-0.91 in three runs against 0.97-1.0 so, each graph starting
+    1280x720 came out at 0.87-0.91 in three runs against 0.97-1.0 so, each graph starting
     while the one before it had just run (its XNNPACK threads spin a while after work)."""
     times = {name: [] for name in names}
     for _ in range(rounds):
