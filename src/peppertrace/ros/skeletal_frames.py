@@ -34,8 +34,9 @@ class FrameWorker:
         """The hand model (a second model, ~0.3x Pose's time) runs only in the time the
         camera leaves: not while a frame waits, and not if it would end after the next frame
         is due. Then that frame would wait for it: with the queue check alone, the full model
-        at 1280x720 on the 2-core machine had latency p95 52-58 ms and 1-11 drops a minute,
-        against 41-42 ms and 0-1 with this (hands read 10% less often)."""
+        at 1280x720 on the 2-core machine had latency p95 52-58 ms and 1-11 drops a minute
+        where hand reads ran past the next frame, against 41-42 ms and 0-1 with this; where
+        they fitted, both gave 41-43 ms and 0-1 (README, Speed of the live skeletal model)."""
         with self._cond:
             if len(self._queue):
                 return False
