@@ -231,20 +231,13 @@ def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
     assert busy.command[rhand] > 0.6 and free.command[rhand] < busy.command[rhand]
 
 
-def test_the_gate_is_asked_only_on_a_hands_turn_and_told_its_cost():
-    """Each hand reads once in `every` frames, the two taking turns: on the frames between,
-    the stage costs nothing and the live gate is not asked (nor do its refusals shift the
-    turns); a refused turn is asked again on the next frame."""
+def test_a_frames_hand_cost_is_the_recent_read_on_a_hands_turn_and_nothing_between():
+    """Each hand reads once in `every` frames, the two taking turns: due_s is the recent cost
+    of a read on a hand's turn (None before any read was timed) and 0 on the frames between,
+    where the pipeline does not ask the live gate at all."""
     from peppertrace.io.hand_crop import HandCropStage
 
-    class Landmarker:
-        def landmarks(self, rgb):
-            return np.zeros((21, 3))
-
-        def close(self):
-            pass
-
-    stage = HandCropStage(every=4, landmarker=Landmarker())
+    stage = HandCropStage(every=4, landmarker=object())
     assert stage.due_s() is None                  # the left hand's turn, never timed
     stage._timed(0.010)
     assert stage.due_s() == pytest.approx(0.010)
