@@ -1,7 +1,7 @@
 """core.frame_queue.FrameQueue: the frames waiting for the skeletal model's worker."""
 import pytest
 
-from peppertrace.core.frame_queue import FrameQueue, ends_before_next_frame
+from peppertrace.core.frame_queue import FrameQueue, ends_before_next_frame, wait_allowance
 
 
 def test_one_slow_frame_is_absorbed_without_a_drop():
@@ -60,3 +60,32 @@ def test_work_is_allowed_only_if_it_ends_before_the_next_frame_is_due():
     # Nothing known yet: allowed, so that the work is timed once.
     assert ends_before_next_frame(1.020, 1.000, None, 0.020)
     assert ends_before_next_frame(1.020, 1.000, 30.0, None)
+
+
+def test_a_frame_behind_slow_frames_is_kept_while_the_worker_gains_on_the_camera():
+    """A worker of 20-ms frames (33-ms camera) gains 13 ms a frame: a frame may wait a
+    period and two frames' gain more while a newer one waits (the worker is back on time two
+    frames later), so after a 90-ms inference the frame that waited 57 ms is done, not
+    dropped. The slow
+    frames do not shrink the allowance (a median of the latest frames); a worker that stays
+    as slow as the camera gains nothing: one period, as before any frame was timed."""
+    period = 0.033
+    q = FrameQueue(depth=2)
+    assert wait_allowance(period, None) == period and wait_allowance(None, 0.02) is None
+    for _ in range(30):
+        q.worked(0.020)
+    for _ in range(5):                       # a probe of one thread, say
+        q.worked(0.045)
+    assert q.work_s == pytest.approx(0.020)
+    assert wait_allowance(period, q.work_s) == pytest.approx(0.059)
+    q.put(("b", 0.033))
+    q.put(("c", 0.066))
+    assert q.take_fresh(0.090, period) == (("b", 0.033), 0)
+    q.put(("d", 0.099))
+    assert q.take_fresh(0.130, period) == (("d", 0.099), 1)      # c waited 64 ms: skipped
+    for _ in range(16):                     # slow for half a second: the median follows
+        q.worked(0.040)
+    assert q.work_s == pytest.approx(0.040) and wait_allowance(period, q.work_s) == period
+    q.put(("e", 0.200))
+    q.put(("f", 0.233))
+    assert q.take_fresh(0.240, period) == (("f", 0.233), 1)
