@@ -60,11 +60,14 @@ class Recorded:
         pass
 
     def process(self, img, stamp, depth=None, scale=None, intrinsics=None, order="bgr",
-                hands_now=None):
+                hands_now=None, defer_hands=False):
         from peppertrace.io.skeletal import FrameResult
 
         step = self.results[round(stamp, 6)]
         return FrameResult(pose=object(), points=None, mode="depth", step=step, problem=None)
+
+    def read_hands(self, hands_now=None):
+        pass   # recorded steps carry their hands already
 
     def close(self):
         pass

@@ -182,30 +182,35 @@ def test_hands_take_turns_at_a_reduced_rate(landmarker, pose):
 @pytest.mark.parametrize("crops", [True, False])
 def test_skeletal_pipeline_takes_the_hands_from_the_crops_when_switched_on(crops):
     """The pipeline the offline command and the live node share (io.skeletal): with
-    hand_crops the gripping right hand is commanded nearly closed; without, from Pose's points,
+    hand_crops the gripping right hand is commanded nearly closed from the frame after the
+    crop was read (the read comes after a frame's command); without, from Pose's points,
     nearly open (measured 0.02 and 0.96)."""
     from peppertrace.core import skeletal_config
     from peppertrace.core.pepper import IMITATED_JOINTS
     from peppertrace.io.skeletal import SkeletalPipeline
     cfg = skeletal_config.from_dict({"filter": "none", "inference_threads": 1,
                                      "hand_crops": crops, "hand_crop_every": 1})
+    image = cv2.imread(str(PHOTOS / "basketball1.png"))
     pipe = SkeletalPipeline(cfg)
     try:
-        res = pipe.process(cv2.imread(str(PHOTOS / "basketball1.png")), 0.0)
+        first = pipe.process(image, 0.0)
+        read_s = pipe.last_stages["hands"]
+        res = pipe.process(image, 0.1)
     finally:
         pipe.close()
     assert res.groups["right_hand"]
-    rhand = res.command[IMITATED_JOINTS.index("RHand")]
-    assert (rhand < 0.4) if crops else (rhand > 0.6), rhand
-    assert (pipe.last_stages["hands"] > 0) == crops
+    rhand = IMITATED_JOINTS.index("RHand")
+    assert first.command[rhand] > 0.6, first.command[rhand]   # no crop read before it
+    assert (res.command[rhand] < 0.4) if crops else (res.command[rhand] > 0.6)
+    assert (read_s > 0) == crops
     assert (pipe.hand_crops is not None) == crops
 
 
 def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
-    """The live node passes hands_now (it allows the hand stage's cost only if it ends before
-    the next camera frame is due): refused, the frame is done with Pose alone and the hands
-    keep their Pose reading; allowed, the crop reads them, and from then on the gate is told
-    what a read costs."""
+    """The live node reads the hands after a frame's command (defer_hands, then read_hands)
+    and passes hands_now (it allows the hand stage's cost only if it ends before the next
+    camera frame is due): refused, the hands keep their Pose reading; allowed, the crop
+    reads them for the next frame, and from then on the gate is told what a read costs."""
     from peppertrace.core import skeletal_config
     from peppertrace.core.pepper import IMITATED_JOINTS
     from peppertrace.io.skeletal import SkeletalPipeline
@@ -214,21 +219,29 @@ def test_the_live_gate_keeps_the_hand_model_off_while_a_frame_waits():
     image = cv2.imread(str(PHOTOS / "basketball1.png"))
     pipe = SkeletalPipeline(cfg)
     asked = []
+    commands = []
+
+    def frame(t, allow):
+        commands.append(pipe.process(image, t, defer_hands=True).command)
+        pipe.read_hands(lambda cost: asked.append(cost) or allow)
+
     try:
-        busy = pipe.process(image, 0.0, hands_now=lambda cost: asked.append(cost) or False)
+        frame(0.0, False)
         tried = pipe.hand_crops.counts["tried"]
-        free = pipe.process(image, 0.1, hands_now=lambda cost: asked.append(cost) or True)
+        frame(0.1, True)
         read_s = pipe.hand_crops.read_s
-        pipe.process(image, 0.2, hands_now=lambda cost: asked.append(cost) or False)
+        frame(0.2, False)
     finally:
         pipe.close()
-    assert tried == 0 and pipe.last_stages["hands"] == 0.0
+    assert tried == 0
     # Not timed before the first read; then both hands' turn (every 1): two reads' cost.
     assert asked[:2] == [None, None]
     assert asked[2] == pytest.approx(2 * read_s) and asked[2] > 0
     assert pipe.hand_crops.read_s < read_s          # refused: relaxed (its next test)
     rhand = IMITATED_JOINTS.index("RHand")
-    assert busy.command[rhand] > 0.6 and free.command[rhand] < busy.command[rhand]
+    # Frames 1 and 2 from Pose's points; frame 3 from the crops read after frame 2.
+    assert commands[0][rhand] > 0.6 and commands[1][rhand] > 0.6
+    assert commands[2][rhand] < commands[1][rhand] - 0.2
 
 
 def test_a_frames_hand_cost_is_the_recent_read_on_a_hands_turn_and_nothing_between():

@@ -62,6 +62,8 @@ class SkeletalPipeline:
         # each stage around it (STAGES).
         self.last_inference_s = 0.0
         self.last_stages = dict.fromkeys(self.STAGES, 0.0)
+        self._frame = None    # (image, order, pose) of the latest frame, for read_hands
+        self._hand21 = None   # the hands read on it, for the next frame
         # Check the filter name now, not at the first person in front of the camera.
         self._probe()
 
@@ -78,6 +80,7 @@ class SkeletalPipeline:
         self.rate_hz = rate_hz
         self.pose = pose
         self.arms = None
+        self._frame = self._hand21 = None
         if self.hand_crops is not None:
             self.hand_crops.reset()
 
@@ -103,14 +106,15 @@ class SkeletalPipeline:
             "frames": 0, "tracked": 0, "clamped": 0, "speed_limited": 0, "refused": 0}
 
     def process(self, bgr, t, depth=None, depth_scale=None, intrinsics=None, order="bgr",
-                hands_now=None):
+                hands_now=None, defer_hands=False):
         """Run one frame taken at time ``t`` (s). ``depth`` None selects world mode.
 
         ``order`` "rgb" when ``bgr`` is really RGB (a ROS rgb8 image: no conversion needed).
-        ``hands_now(cost_s)``: asked after Pose when it is a hand's turn, whether the hand
-        stage may take ``cost_s`` (its recent cost; None before its first read) on this frame
-        (the live node: only if it ends before the next camera frame is due; None: always).
-        A frame without it holds the hands' last reading, and the hand reads on a later one.
+        The hands' crop reading (when hand_crops is on) is taken after the frame's command and
+        used from the next frame on: a hand read (~0.3x Pose's time, on one frame in two)
+        must not delay the arms' command it does not change. ``hands_now``: see
+        ``read_hands``; ``defer_hands`` True leaves the read to the caller's ``read_hands``
+        once the command is sent (the live node).
         """
         arms = self.arms or self._new_arms(self.rate_hz or 15.0)
         mode = "world" if depth is None else "depth"
@@ -124,14 +128,6 @@ class SkeletalPipeline:
         convert, inference = (0.0, 0.0) if problem else (self.estimator.last_convert_s,
                                                          self.estimator.last_s)
         self.last_inference_s = inference
-        hand21, t_hands = None, t1
-        if self.hand_crops is not None and pose is not None:
-            cost = self.hand_crops.due_s()
-            if hands_now is None or cost == 0.0 or hands_now(cost):
-                hand21 = self.hand_crops.process(bgr, order, pose)
-                t_hands = time.perf_counter()
-            else:
-                self.hand_crops.refused()
         points = None
         if pose is not None:
             if depth is None:
@@ -147,13 +143,33 @@ class SkeletalPipeline:
                     # Only then is the whole-image check worth its time.
                     problem = depth_problem(depth, bgr.shape)
         t2 = time.perf_counter()
+        hand21, self._hand21 = self._hand21, None
         step = arms.step(points, t, None if pose is None else pose.visibility, hand21)
         # lift: also MediaPipe's landmarks unpacked into arrays (PoseEstimator, outside last_s)
-        self.last_stages = {"convert": convert, "inference": inference,
-                            "hands": t_hands - t1,
-                            "lift": t2 - t_hands + max(0.0, t1 - t0 - convert - inference),
+        self.last_stages = {"convert": convert, "inference": inference, "hands": 0.0,
+                            "lift": t2 - t1 + max(0.0, t1 - t0 - convert - inference),
                             "arms": time.perf_counter() - t2}
+        self._frame = (bgr, order, pose)
+        if not defer_hands:
+            self.read_hands(hands_now)
         return FrameResult(pose, points, mode, step, problem)
+
+    def read_hands(self, hands_now=None):
+        """The hand crops of the latest frame, for the next frame's hands (when it is a
+        hand's turn and Pose found someone). ``hands_now(cost_s)`` is asked first whether
+        the read may take ``cost_s`` (its recent cost; None before its first read): the live
+        node allows it only if it ends before the next camera frame is due; None: always.
+        Refused, the hands hold their last reading and the hand reads on a later frame."""
+        frame, self._frame = self._frame, None
+        if self.hand_crops is None or frame is None or frame[2] is None:
+            return
+        t0 = time.perf_counter()
+        cost = self.hand_crops.due_s()
+        if hands_now is None or cost == 0.0 or hands_now(cost):
+            self._hand21 = self.hand_crops.process(*frame)
+        else:
+            self.hand_crops.refused()
+        self.last_stages["hands"] = time.perf_counter() - t0
 
     def close(self):
         self.estimator.close()

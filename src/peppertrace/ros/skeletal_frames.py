@@ -2,9 +2,10 @@
 
 rospy's callbacks only queue each frame (``_offer``; core.frame_queue: ``frame_queue`` frames
 at most, the oldest pushed out and counted as dropped); the worker thread takes the oldest,
-decodes it (ros/images.py), runs the pipeline (peppertrace.io.skeletal), publishes the arm
-commands (ros/messages.py) and hands the frame to the feed (ros/skeletal_feed.py). The
-rules on stale frames and person events are core.camera_session's.
+decodes it (ros/images.py), runs the pipeline (peppertrace.io.skeletal), publishes the
+commands (ros/messages.py), then hands the frame to the feed (ros/skeletal_feed.py) and
+reads its hands for the next frame (SkeletalPipeline.read_hands). The rules on stale frames
+and person events are core.camera_session's.
 
 A mixin of SkeletalModelNode (ros/skeletal_model.py), which owns the publishers, the locks
 and the counters this half uses.
@@ -55,8 +56,8 @@ class FrameWorker:
                     self._cond.wait(0.5)
                 if self._stop:
                     return
-                # A frame that waited over a camera period while a newer one waits is
-                # skipped: the queue absorbs one slow frame, not a worker slower than the
+                # A frame that waited past its allowance while a newer one waits is
+                # skipped: the queue absorbs a slow frame, not a worker slower than the
                 # camera (core.frame_queue).
                 rate = self.frame_rate()
                 item, skipped = self._queue.take_fresh(time.monotonic(),
@@ -127,15 +128,17 @@ class FrameWorker:
         stamp = color.header.stamp.to_sec() or rospy.get_time()
         intr = self._intrinsics(img.shape[1], img.shape[0]) if depth is not None else None
         res = self.pipeline.process(img, stamp, depth, scale, intr, order=order,
-                                    hands_now=self._time_for_hands)
+                                    defer_hands=True)
         t_processed = time.monotonic()
         c_processed = time.thread_time()
         self.stats["processed"] += 1
         self.frames.done_at.append(time.monotonic())
-        self.feed.offer(img, order, res.pose, res.tracked, color.header)
+        # The command first: the feed image and the hand read (for the next frame) wait.
         self._handle_result(res, color.header.stamp, received)
-        t_end = time.monotonic()
         publish_cpu = time.thread_time() - c_processed
+        self.feed.offer(img, order, res.pose, res.tracked, color.header)
+        self.pipeline.read_hands(self._time_for_hands)
+        t_end = time.monotonic()
         # Seconds per stage (core.stage_timing); "transport" is camera stamp -> our callback
         # (the same clock only). "publish" is this thread's CPU time, as receive and feed
         # are: its publishes hand the GIL to rospy's writer threads and wait to get it back,
@@ -148,9 +151,12 @@ class FrameWorker:
         self.stages.frame(
             transport=transport, wait=t_start - received, decode=t_converted - t_start,
             receive=getattr(color, "receive_s", 0.0) + getattr(depth_msg, "receive_s", 0.0),
-            rest=max(0.0, pipeline_s - sum(parts.values(), 0.0) - (0.0 if parts else inference)),
+            rest=max(0.0, pipeline_s - sum(v for k, v in parts.items() if k != "hands")
+                     - (0.0 if parts else inference)),
             publish=publish_cpu, frame=t_end - received,
             **{**parts, "inference": inference})
+        with self._cond:   # what a frame costs when frames wait (no hand read then)
+            self._queue.worked(t_end - t_start - parts.get("hands", 0.0))
         # Running totals: a benchmark divides their change by the change of "processed".
         self.stats["work_s"] += t_end - t_start
         self.stats["inference_s"] += inference
