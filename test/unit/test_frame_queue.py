@@ -66,9 +66,9 @@ def test_a_frame_behind_slow_frames_is_kept_while_the_worker_gains_on_the_camera
     """A worker of 20-ms frames (33-ms camera) gains 13 ms a frame: a frame may wait a
     period and two frames' gain more while a newer one waits (the worker is back on time two
     frames later), so after a 90-ms inference the frame that waited 57 ms is done, not
-    dropped. The slow
-    frames do not shrink the allowance (a median of the latest frames); a worker that stays
-    as slow as the camera gains nothing: one period, as before any frame was timed."""
+    dropped. The slow frames do not shrink the allowance (a median of the latest frames); a
+    worker that stays as slow as the camera gains nothing: one period, as before any frame
+    was timed."""
     period = 0.033
     q = FrameQueue(depth=2)
     assert wait_allowance(period, None) == period and wait_allowance(None, 0.02) is None

@@ -15,13 +15,13 @@ a frame that has waited longer than its allowance while a newer one waits behind
 allowance is a period plus what the worker gains on the camera in ``CATCH_UP`` frames
 (``worked``: the median cost of its latest frames): behind a frame kept there the wait falls
 by that gain each frame, so the worker is back on time (the next frame waits under a period)
-two frames later. After a slow frame of up to about three periods (with ``depth`` 2 a longer
-one pushes a frame out anyway)
-(MediaPipe's own 60-70 ms now and then, or the thread chooser's probe of one thread, behind
-~20 ms frames) the frames that waited are done, not dropped: latency only on those frames; behind a worker as slow as the
-camera the allowance is one period, and behind one that stays slower the newest frame is
-taken, as with a one-frame slot. A median, not a mean: the slow frames that make a frame
-wait must not shrink its allowance (the frames that catch up run at the usual cost).
+two frames later. After a slow frame of up to about three periods (MediaPipe's own 60-70 ms
+now and then, or the thread chooser's probe of one thread, behind ~20 ms frames; with
+``depth`` 2 a longer one pushes a frame out anyway) the frames that waited are done, not
+dropped: latency only on those frames. Behind a worker as slow as the camera the allowance
+is one period, and behind one that stays slower the newest frame is taken, as with a
+one-frame slot. A median, not a mean: the slow frames that make a frame wait must not
+shrink its allowance (the frames that catch up run at the usual cost).
 """
 from collections import deque
 from statistics import median
