@@ -9,6 +9,7 @@ head, hands: each tracked part on its topic) and joint-angle message must agree:
 names, positions, time_from_start (the speed-aware step duration), stamps.
 """
 import time
+from contextlib import contextmanager
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -92,42 +93,59 @@ def _wait(cond, what, timeout=20.0):
         time.sleep(0.005)
 
 
-def _node_messages(rospy, cfg, results):
-    from sensor_msgs.msg import Image, JointState
-    from trajectory_msgs.msg import JointTrajectory
+@contextmanager
+def _fed_node(rospy, cfg, pipeline, subs, release=None):
+    """The real node around `pipeline`, once its camera topics and `subs` are connected:
+    yields (node, send), `send(t)` publishing one tiny depth and colour frame stamped
+    BASE + t. Everything is shut down and unregistered after; `release()` first, when given
+    (a held pipeline must let the node's worker go before it is shut down)."""
+    from sensor_msgs.msg import Image
 
     from peppertrace.ros.skeletal_model import SkeletalModelNode
+
+    node = SkeletalModelNode(cfg, pipeline=pipeline)
+    color = rospy.Publisher(cfg["color_image_topic"], Image, queue_size=10)
+    depth = rospy.Publisher(cfg["depth_image_topic"], Image, queue_size=10)
+
+    def send(t):
+        c = Image(height=4, width=4, encoding="bgr8", step=12, data=bytes(48))
+        d = Image(height=4, width=4, encoding="16UC1", step=8, data=bytes(32))
+        c.header.stamp = d.header.stamp = rospy.Time.from_sec(BASE + t)
+        depth.publish(d)
+        color.publish(c)
+
+    try:
+        _wait(lambda: color.get_num_connections() and depth.get_num_connections()
+              and all(s.get_num_connections() for s in subs), "the node's connections")
+        yield node, send
+    finally:
+        if release is not None:
+            release()
+        node.shutdown()
+        node.srv.shutdown()
+        for s in list(subs) + [color, depth, node.sub_info, node.sub_cmd, node.sub_color,
+                               node.sub_depth]:
+            s.unregister()
+
+
+def _node_messages(rospy, cfg, results):
+    from sensor_msgs.msg import JointState
+    from trajectory_msgs.msg import JointTrajectory
 
     got = []
     subs = [rospy.Subscriber(topic, kind, lambda m, topic=topic: got.append((topic, m)),
                              queue_size=1000)
             for topic, kind in [(cfg[f"{g}_command_topic"], JointTrajectory) for g in GROUPS]
             + [(cfg["joint_angles_topic"], JointState)]]
-    node = SkeletalModelNode(cfg, pipeline=Recorded(results))
-    color = rospy.Publisher(cfg["color_image_topic"], Image, queue_size=10)
-    depth = rospy.Publisher(cfg["depth_image_topic"], Image, queue_size=10)
-    try:
-        _wait(lambda: color.get_num_connections() and depth.get_num_connections()
-              and all(s.get_num_connections() for s in subs), "the node's connections")
+    with _fed_node(rospy, cfg, Recorded(results), subs) as (node, send):
         sent = 0
         for i, (t, step) in enumerate(results):
-            stamp = rospy.Time.from_sec(BASE + t)
-            c = Image(height=4, width=4, encoding="bgr8", step=12, data=bytes(48))
-            d = Image(height=4, width=4, encoding="16UC1", step=8, data=bytes(32))
-            c.header.stamp = d.header.stamp = stamp
-            depth.publish(d)
-            color.publish(c)
+            send(t)
             # One frame at a time, and its messages received before the next: the node may
             # drop frames it has no time for, and its arm publishers keep one message only.
             _wait(lambda: node.stats["processed"] == i + 1, f"frame {i} processed")
             sent += (sum(step.tracked.values()) + 1) if step.command is not None else 0
             _wait(lambda: len(got) >= sent, f"the messages of frame {i}")
-    finally:
-        node.shutdown()
-        node.srv.shutdown()
-        for s in subs + [color, depth, node.sub_info, node.sub_cmd, node.sub_color,
-                         node.sub_depth]:
-            s.unregister()
     return got
 
 

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from test_output_twins import BASE, Recorded, _config, _wait, frames
+from test_output_twins import Recorded, _config, _fed_node, _wait, frames
 
 pytestmark = pytest.mark.ros
 
@@ -31,11 +31,9 @@ class Held(Recorded):
 
 
 def test_frame_finished_after_disable_sends_nothing(rospy_node):
-    from sensor_msgs.msg import Image
     from std_srvs.srv import SetBool
     from trajectory_msgs.msg import JointTrajectory
 
-    from peppertrace.ros.skeletal_model import SkeletalModelNode
     rospy = rospy_node
     cfg = _config()
     cfg["enable_service"] = "/held/enable"
@@ -44,18 +42,8 @@ def test_frame_finished_after_disable_sends_nothing(rospy_node):
     sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
                            queue_size=100)
     pipeline = Held(results)
-    node = SkeletalModelNode(cfg, pipeline=pipeline)
-    color = rospy.Publisher(cfg["color_image_topic"], Image, queue_size=10)
-    depth = rospy.Publisher(cfg["depth_image_topic"], Image, queue_size=10)
-    try:
-        _wait(lambda: color.get_num_connections() and depth.get_num_connections()
-              and sub.get_num_connections(), "the node's connections")
-        t, _ = results[0]
-        c = Image(height=4, width=4, encoding="bgr8", step=12, data=bytes(48))
-        d = Image(height=4, width=4, encoding="16UC1", step=8, data=bytes(32))
-        c.header.stamp = d.header.stamp = rospy.Time.from_sec(BASE + t)
-        depth.publish(d)
-        color.publish(c)
+    with _fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
+        send(results[0][0])
         assert pipeline.entered.wait(20), "the frame never reached the pipeline"
         rospy.wait_for_service(cfg["enable_service"], 10)
         assert rospy.ServiceProxy(cfg["enable_service"], SetBool)(False).success
@@ -64,9 +52,3 @@ def test_frame_finished_after_disable_sends_nothing(rospy_node):
         time.sleep(0.5)
         assert got == [], f"{len(got)} arm command(s) after the disable"
         assert node.stats["stale"] == 1
-    finally:
-        pipeline.release.set()
-        node.shutdown()
-        for s in (sub, color, depth, node.sub_info, node.sub_cmd, node.sub_color,
-                  node.sub_depth):
-            s.unregister()

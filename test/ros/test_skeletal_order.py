@@ -10,7 +10,7 @@ import threading
 
 import pytest
 
-from test_output_twins import BASE, Recorded, _config, _wait, frames
+from test_output_twins import Recorded, _config, _fed_node, _wait, frames
 
 pytestmark = pytest.mark.ros
 
@@ -22,6 +22,7 @@ class SlowHands(Recorded):
         super().__init__(results)
         self.reading = threading.Event()
         self.release = threading.Event()
+        self.read_done = threading.Event()
         self.calls = []
 
     def process(self, *args, **kwargs):
@@ -31,14 +32,13 @@ class SlowHands(Recorded):
     def read_hands(self, hands_now=None):
         self.calls.append(("read_hands", hands_now is not None))
         self.reading.set()
-        self.release.wait(20)
+        self.release.wait(60)
+        self.read_done.set()
 
 
 def test_the_command_is_published_before_the_hand_read(rospy_node):
-    from sensor_msgs.msg import Image
     from trajectory_msgs.msg import JointTrajectory
 
-    from peppertrace.ros.skeletal_model import SkeletalModelNode
     rospy = rospy_node
     cfg = _config()
     cfg["enable_service"] = "/slow_hands/enable"
@@ -47,27 +47,11 @@ def test_the_command_is_published_before_the_hand_read(rospy_node):
     sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
                            queue_size=10)
     pipeline = SlowHands(results)
-    node = SkeletalModelNode(cfg, pipeline=pipeline)
-    color = rospy.Publisher(cfg["color_image_topic"], Image, queue_size=10)
-    depth = rospy.Publisher(cfg["depth_image_topic"], Image, queue_size=10)
-    try:
-        _wait(lambda: color.get_num_connections() and depth.get_num_connections()
-              and sub.get_num_connections(), "the node's connections")
-        t, _ = results[0]
-        c = Image(height=4, width=4, encoding="bgr8", step=12, data=bytes(48))
-        d = Image(height=4, width=4, encoding="16UC1", step=8, data=bytes(32))
-        c.header.stamp = d.header.stamp = rospy.Time.from_sec(BASE + t)
-        depth.publish(d)
-        color.publish(c)
+    with _fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
+        send(results[0][0])
         assert pipeline.reading.wait(20), "the frame's hands were never read"
         # The hand read has begun and is held: the command must already be on its way.
-        _wait(lambda: got, "the frame's arm command while its hand read is held")
-        assert not pipeline.release.is_set()
+        _wait(lambda: got or pipeline.read_done.is_set(), "the frame's arm command")
+        assert got and not pipeline.read_done.is_set(), "the command waited for the hand read"
         # The node defers the read to after the command, and gates it (its time check).
         assert pipeline.calls == [("process", True), ("read_hands", True)]
-    finally:
-        pipeline.release.set()
-        node.shutdown()
-        for s in (sub, color, depth, node.sub_info, node.sub_cmd, node.sub_color,
-                  node.sub_depth):
-            s.unregister()
