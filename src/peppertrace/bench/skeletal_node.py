@@ -11,6 +11,8 @@ the better one:
 - frames dropped over the long run (full model, 1280x720: 60 s, ``long_seconds``): target 0;
 - latency (image stamp -> JointState arrival) p95 against inference alone p95 + 33 ms;
 - the node's work outside inference (its status "overhead", core.stage_timing): < 10%;
+  beside it, the floor of its receive stage (bench/receive_floor.py: the frame's bytes over
+  loopback TCP with no ROS);
 - the thread chooser (core.thread_choice) against fixed thread counts, as the node's
   capacity (1 / per-frame work): on the machine as it is against a fixed 2 threads, and with
   a CPU burner (one busy process this benchmark starts once the node runs, so the chooser
@@ -250,6 +252,7 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, compare_
                 fps=30.0, bgr=False, models=None):
     from peppertrace.io.pose import available_models, usable_cores
     from ._ros import private_master
+    from .receive_floor import floor_row, socket_receive_ms
     installed = available_models()
     runs = [r for r in RUNS if r[0] in installed and (not models or r[0] in models)]
     cores = usable_cores()
@@ -259,6 +262,7 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, compare_
     rows = [("skeletal node bench: load average 1/5/15 min at start", _load(), "", None),
             ("skeletal node bench: colour encoding sent", enc, "", None)]
     alone = {}
+    floors = {size: socket_receive_ms(size, fps) for _, size, _ in runs}
     for model, size, _ in runs:
         timed = {n: inference_alone(model, frames[size][:30], n) for n in counts}
         best = max(counts, key=lambda n: timed[n][0])
@@ -279,6 +283,7 @@ def _node_bench(long_seconds=LONG_S, seconds=8.0, compare_seconds=10.0, compare_
                 m = measure(feeder, node, frames[size], size, fps, dur, enc)
                 tag = f"skeletal node {model} {size[0]}x{size[1]} fed {fps:.0f} fps {dur:.0f} s"
                 rows += node_rows(tag, m, fps, alone[model, size], long)
+                rows.append(floor_row(tag, size, floors[size], m["infer_ms"]))
             finally:
                 node.close()
             if long and cores > 1 and compare_seconds > 0 and compare_rounds > 0:
