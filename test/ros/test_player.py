@@ -81,6 +81,28 @@ def test_stop_ends_the_replay_early_without_finishing(rospy_node, tmp_path):
     assert posted.empty()
 
 
+def test_a_topic_replayed_again_with_another_type_is_published_as_that_type(rospy_node,
+                                                                             tmp_path):
+    """A replay's publishers are its own: the next replay may carry the same topic with another
+    message type (another recording session), and gets it, not rospy's type mismatch."""
+    from std_msgs.msg import Int32, String
+    topic = "/test_player/retyped"
+    write_bag(tmp_path / "data" / "first" / "demo_1_first.bag",
+              [(topic, String(f"m{i}"), 10.0 + 0.05 * i) for i in range(5)])
+    write_bag(tmp_path / "data" / "second" / "demo_1_second.bag",
+              [(topic, Int32(i), 10.0 + 0.05 * i) for i in range(5)])
+    got = []
+    sub = rospy_node.Subscriber(topic, Int32, lambda m: got.append(m.data))
+    player, posted = make_player(tmp_path)
+    for name in ("first", "second"):
+        player.start(player.resolve(name))
+        assert posted.get(timeout=10) == "replay_finished"
+    time.sleep(0.3)
+    sub.unregister()
+    player.shutdown()
+    assert got == list(range(5))
+
+
 def test_resolve_names_the_fix(rospy_node, tmp_path):
     player, _ = make_player(tmp_path)
     with pytest.raises(InterfaceError, match="LIST_DEMOS"):

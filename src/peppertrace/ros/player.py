@@ -78,6 +78,7 @@ class BagPlayer(Player):
         self._thread = None
         self._stop = threading.Event()
         self._arm_pubs = {}
+        self._replay_pubs = []      # the last bag replay's own publishers (not the arms')
         self._sub = None
         self._camera = None         # camera replays' CameraPublisher, kept once made
 
@@ -89,6 +90,7 @@ class BagPlayer(Player):
 
     def shutdown(self):
         self.stop()
+        self._release_replay_pubs()
         if self._sub is not None:
             self._sub.unregister()
             self._sub = None
@@ -251,6 +253,7 @@ class BagPlayer(Player):
         if skipped:
             self.display("WARN", COMPONENT, f"{recording.name}: not replaying " +
                          "; ".join(skipped))
+        self._release_replay_pubs()
         pubs = {}
         for bag in bags:
             for topic in bag.get_type_and_topic_info().topics:
@@ -261,6 +264,7 @@ class BagPlayer(Player):
                 latch = header.get("latching", header.get(b"latching")) in ("1", b"1")
                 pubs[topic] = rospy.Publisher(topic, type(msg), queue_size=100,
                                               latch=latch and plan[topic][0] == "publish")
+                self._replay_pubs.append(pubs[topic])
         safety = None
         if drive_arms:
             arms = list(recording.arm_topics) or list(ARMS)
@@ -282,6 +286,15 @@ class BagPlayer(Player):
             note = safety.summary(recording.duration) if safety is not None else None
             if note:
                 self.display("WARN", COMPONENT, f"{recording.name}: {note}")
+
+    def _release_replay_pubs(self):
+        """Unregister the last replay's publishers: the next replay may carry one of its topics
+        with another type (rospy refuses a second type on a topic this node still publishes),
+        and a latched topic should not keep an old replay's message. Not at the replay's end:
+        its last messages may still wait in the publishers' queues."""
+        pubs, self._replay_pubs = self._replay_pubs, []
+        for pub in pubs:
+            pub.unregister()
 
     def _stream(self, recording, bags, plan, pubs, safety):
         if safety is not None:
