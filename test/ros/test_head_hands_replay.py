@@ -15,7 +15,7 @@ import time
 import pytest
 import rosbag
 from helpers import roslaunch, stop, wait_until
-from test_faults import Watch, connect_sim
+from system_watch import Watch, connect_sim
 from test_replay_safety import T0, trajectory
 
 from peppertrace.core import head_limits, topics

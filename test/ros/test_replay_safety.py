@@ -15,7 +15,7 @@ import pytest
 import rosbag
 
 from helpers import output, roslaunch, stop, wait_until
-from test_faults import LEFT, RIGHT, Watch, connect_sim
+from system_watch import LEFT, RIGHT, Watch, connect_sim
 
 from peppertrace.core.command_rule import RuleChecker
 from peppertrace.core.pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
