@@ -15,8 +15,8 @@ import time
 import pytest
 import rosbag
 from helpers import roslaunch, stop, wait_until
+from replay_bags import T0, trajectory
 from system_watch import Watch, connect_sim
-from test_replay_safety import T0, trajectory
 
 from peppertrace.core import head_limits, topics
 from peppertrace.core.command_rule import RuleChecker

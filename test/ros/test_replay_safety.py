@@ -15,6 +15,7 @@ import pytest
 import rosbag
 
 from helpers import output, roslaunch, stop, wait_until
+from replay_bags import T0, trajectory
 from system_watch import LEFT, RIGHT, Watch, connect_sim
 
 from peppertrace.core.command_rule import RuleChecker
@@ -23,7 +24,6 @@ from peppertrace.core.pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 pytestmark = pytest.mark.ros
 
 RAW = "/pepper_dcm/LeftArm_controller/command_raw"
-T0 = 1_700_000_000.0
 NAN, INF = math.nan, math.inf
 P0_L = [1.0, 0.3, -1.0, -0.6, 0.0]
 END_L = [1.2, 0.2, -1.0, -0.4, 0.3]
@@ -50,16 +50,6 @@ CRAFTED_RIGHT = [
     (1.5, [([1.0, -0.3, 1.0, 0.6, 0.0], 0.0), ([-1.0, -0.3, 1.0, 0.6, 0.0], 0.01)]),
     (2.0, [(END_R, 0.2)]),
 ]
-
-
-def trajectory(names, points, t):
-    import rospy
-    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-    msg = JointTrajectory(joint_names=list(names))
-    msg.header.stamp = rospy.Time.from_sec(T0 + t)
-    msg.points = [JointTrajectoryPoint(positions=list(q), time_from_start=rospy.Duration.from_sec(s))
-                  for q, s in points]
-    return msg
 
 
 def write_crafted(data):
