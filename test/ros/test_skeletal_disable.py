@@ -3,7 +3,7 @@
 A slow inference (a loaded machine: a second or more per frame) used to publish its command
 after STOP_DEMONSTRATE, into the replay's lead-in that the statechart started next: two
 sources commanding the arms. The node is its real class on a real master; the pipeline is
-the twins test's stand-in (each frame's real arm-pipeline result), held inside `process`
+fed_node's stand-in (each frame's real arm-pipeline result), held inside `process`
 until the disable has been answered.
 """
 import threading
@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from test_output_twins import Recorded, _config, _fed_node, _wait, frames
+from fed_node import Recorded, config, fed_node, frames, wait
 
 pytestmark = pytest.mark.ros
 
@@ -35,20 +35,20 @@ def test_frame_finished_after_disable_sends_nothing(rospy_node):
     from trajectory_msgs.msg import JointTrajectory
 
     rospy = rospy_node
-    cfg = _config()
+    cfg = config()
     cfg["enable_service"] = "/held/enable"
     results = [(t, step) for t, step in frames() if step.command is not None][:3]
     got = []
     sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
                            queue_size=100)
     pipeline = Held(results)
-    with _fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
+    with fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
         send(results[0][0])
         assert pipeline.entered.wait(20), "the frame never reached the pipeline"
         rospy.wait_for_service(cfg["enable_service"], 10)
         assert rospy.ServiceProxy(cfg["enable_service"], SetBool)(False).success
         pipeline.release.set()
-        _wait(lambda: node.stats["stale"] >= 1 or got, "the late frame's outcome")
+        wait(lambda: node.stats["stale"] >= 1 or got, "the late frame's outcome")
         time.sleep(0.5)
         assert got == [], f"{len(got)} arm command(s) after the disable"
         assert node.stats["stale"] == 1

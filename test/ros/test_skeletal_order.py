@@ -3,14 +3,14 @@
 The wrist-crop hand model takes ~0.3x Pose's time on one frame in two; read before the
 command, it delayed every such frame's arm command (latency p95 40.8 ms against 21-30 ms
 after it, README: Speed of the live skeletal model). The node is its real class on a real
-master; the pipeline is the twins test's stand-in (each frame's real arm-pipeline result),
+master; the pipeline is fed_node's stand-in (each frame's real arm-pipeline result),
 whose hand read waits until the test has seen the command on its topic.
 """
 import threading
 
 import pytest
 
-from test_output_twins import Recorded, _config, _fed_node, _wait, frames
+from fed_node import Recorded, config, fed_node, frames, wait
 
 pytestmark = pytest.mark.ros
 
@@ -40,18 +40,18 @@ def test_the_command_is_published_before_the_hand_read(rospy_node):
     from trajectory_msgs.msg import JointTrajectory
 
     rospy = rospy_node
-    cfg = _config()
+    cfg = config()
     cfg["enable_service"] = "/slow_hands/enable"
     results = [(t, step) for t, step in frames() if step.command is not None][:1]
     got = []
     sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
                            queue_size=10)
     pipeline = SlowHands(results)
-    with _fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
+    with fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
         send(results[0][0])
         assert pipeline.reading.wait(20), "the frame's hands were never read"
         # The hand read has begun and is held: the command must already be on its way.
-        _wait(lambda: got or pipeline.read_done.is_set(), "the frame's arm command")
+        wait(lambda: got or pipeline.read_done.is_set(), "the frame's arm command")
         assert got and not pipeline.read_done.is_set(), "the command waited for the hand read"
         # The node defers the read to after the command, and gates it (its time check).
         assert pipeline.calls == [("process", True), ("read_hands", True)]
