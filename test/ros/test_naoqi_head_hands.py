@@ -5,7 +5,7 @@ import math
 import time
 
 import pytest
-from test_naoqi_robot import CFG, Posted, States, trajectory, wait_subscribed
+from naoqi_helpers import CFG, Posted, States, trajectory, wait_subscribed
 
 from peppertrace.core import head_limits, topics
 from peppertrace.core.command_rule import violations

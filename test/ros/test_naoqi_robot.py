@@ -10,12 +10,12 @@ import signal
 import socket
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
 import pytest
 from helpers import roslaunch, stop, wait_until
+from naoqi_helpers import CFG, Posted, States, trajectory, wait_subscribed
 
 from peppertrace.core.command_rule import violations
 from peppertrace.core.naoqi import NAOQI_CALLS
@@ -29,39 +29,6 @@ LEFT = "/pepper_dcm/LeftArm_controller/command"
 RIGHT = "/pepper_dcm/RightArm_controller/command"
 LEFT_JOINTS = list(ARM_JOINTS[:5])
 MOTION = ("setAngles", "angleInterpolation")
-CFG = {"naoqi": {"connect_timeout_s": 2.0, "call_timeout_s": 5.0, "lost_timeout_s": 1.0}}
-
-
-class Posted:
-    def __init__(self):
-        self.q = queue.Queue()
-
-    def __call__(self, trigger, **kwargs):
-        self.q.put((trigger, kwargs))
-
-    def next(self, timeout=20):
-        return self.q.get(timeout=timeout)
-
-
-class States:
-    def __init__(self, rospy):
-        from sensor_msgs.msg import JointState
-        self.lock = threading.Lock()
-        self.msgs = []
-        self.sub = rospy.Subscriber("/joint_states", JointState, self.on, queue_size=100)
-
-    def on(self, msg):
-        with self.lock:
-            self.msgs.append((time.monotonic(), dict(zip(msg.name, msg.position))))
-
-    def wait(self, predicate, timeout=10.0, what="a /joint_states message"):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with self.lock:
-                if self.msgs and predicate(self.msgs[-1][1]):
-                    return self.msgs[-1][1]
-            time.sleep(0.02)
-        raise AssertionError(f"no {what}; last: {self.msgs[-1][1] if self.msgs else None}")
 
 
 def publishers(rospy):
@@ -69,21 +36,6 @@ def publishers(rospy):
     pubs = {"left": rospy.Publisher(LEFT, JointTrajectory, queue_size=50),
             "right": rospy.Publisher(RIGHT, JointTrajectory, queue_size=50)}
     return pubs
-
-
-def trajectory(names, points):
-    import rospy
-    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-    return JointTrajectory(joint_names=list(names), points=[
-        JointTrajectoryPoint(positions=list(p), time_from_start=rospy.Duration.from_sec(t))
-        for p, t in points])
-
-
-def wait_subscribed(pub, timeout=10.0):
-    deadline = time.monotonic() + timeout
-    while pub.get_num_connections() == 0:
-        assert time.monotonic() < deadline, "the handler never subscribed to the arm commands"
-        time.sleep(0.05)
 
 
 def wait_calls(face, count, timeout=10.0):
