@@ -5,7 +5,6 @@ the stub camera, which publishes a real photo (opencv-doc's messi5.jpg, a man wi
 out) with a made depth image (a constant plane at 2.5 m, 16UC1) five times. Real master,
 real MediaPipe, real topics.
 """
-import math
 import sys
 from pathlib import Path
 
@@ -14,55 +13,14 @@ import numpy as np
 import pytest
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from trajectory_msgs.msg import JointTrajectory
 
-from peppertrace.core.pepper import JOINT_LIMITS, LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
+from peppertrace.core.pepper import LEFT_ARM_JOINTS, RIGHT_ARM_JOINTS
 
 sys.path.insert(0, str(Path(__file__).parent))
-from skeletal_helpers import Collector, Launch, last_status, wait_for  # noqa: E402
+from skeletal_helpers import (COUNT, LEFT, RIGHT, TOPICS, Collector, Launch, check_arm,  # noqa: E402
+                              last_status, run_unit_test, wait_for)
 
 pytestmark = pytest.mark.ros
-LEFT = "/pepper_dcm/LeftArm_controller/command"
-RIGHT = "/pepper_dcm/RightArm_controller/command"
-TOPICS = {LEFT: JointTrajectory, RIGHT: JointTrajectory, "/peppertrace/joint_angles": JointState,
-          "/skeletal_model/status": String, "/peppertrace/skeletal_model/events": String,
-          "/gui/system_logs": String}
-# Enough rounds for the output to settle on the repeated photo: the wrists are held at 0 until
-# MediaPipe's hand landmarks are confident (its tracking raises their visibility over the
-# first frames), then the mean filter's window has to hold only confident frames.
-COUNT = 8
-
-
-def run_unit_test(roscore, rospy, tmp_path, *args, topics=TOPICS, period=0.4):
-    col = Collector(rospy, topics)
-    launch = Launch(roscore, "skeletal_model.launch", "unit_test:=true", f"stub_count:={COUNT}",
-                    f"stub_period:={period}", "stub_wait_for_go:=true", *args,
-                    log=tmp_path / "launch.log")
-    try:
-        # Messages sent before this process connects to the node would be lost.
-        assert wait_for(col.connected, 60), launch.output()[-3000:]
-        rospy.set_param("/stub_camera/go", True)
-        done = wait_for(lambda: last_status(col).get("processed", 0) >= COUNT
-                        or launch.proc.poll() is not None, 90)
-        wait_for(lambda: False, 1.5)  # let the last messages arrive
-        assert done, f"skeletal model processed {last_status(col)}:\n{launch.output()[-3000:]}"
-        return col, launch.output()
-    finally:
-        launch.stop()
-        col.close()
-        if rospy.has_param("/stub_camera/go"):
-            rospy.delete_param("/stub_camera/go")
-
-
-def check_arm(msg, names):
-    assert tuple(msg.joint_names) == names
-    assert len(msg.points) == 1
-    pos = msg.points[0].positions
-    assert len(pos) == 5
-    for name, v in zip(names, pos):
-        lo, hi = JOINT_LIMITS[name]
-        assert math.isfinite(v) and lo <= v <= hi, (name, v)
-    assert msg.points[0].time_from_start.to_sec() > 0
 
 
 def test_photo_of_a_person_gives_both_arm_commands(roscore, rospy_node, tmp_path):

@@ -19,8 +19,7 @@ from peppertrace.core.command_rule import violations
 from peppertrace.core.pepper import JOINT_GROUPS, LEFT_ARM_JOINTS, joint_limits, max_velocity
 
 sys.path.insert(0, str(Path(__file__).parent))
-from skeletal_helpers import last_status  # noqa: E402
-from test_skeletal_model import COUNT, TOPICS as ARM_TOPICS, check_arm, run_unit_test  # noqa: E402,E501
+from skeletal_helpers import COUNT, TOPICS as ARM_TOPICS, check_arm, last_status, run_unit_test  # noqa: E402,E501
 
 pytestmark = pytest.mark.ros
 PHOTO = Path("/usr/share/doc/opencv-doc/examples/data/messi5.jpg")
