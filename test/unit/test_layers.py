@@ -15,11 +15,21 @@ from peppertrace.apps import layers
 SRC = pathlib.Path(__file__).resolve().parents[2] / "src"
 CORE = SRC / "peppertrace" / "core"
 IO = SRC / "peppertrace" / "io"
+TESTS = SRC.parent / "test"
 ROS_OR_QT = sorted(layers.ROS | layers.QT)
 
 
 def test_the_real_tree_keeps_the_rule():
     assert layers.check(SRC) == []
+
+
+def test_no_test_module_is_over_the_line_limit():
+    """The tests keep the source's size rule too: no .py file under test/ over MAX_LINES."""
+    counts = {p.relative_to(TESTS.parent).as_posix():
+              len(p.read_text(encoding="utf-8").splitlines()) for p in sorted(TESTS.rglob("*.py"))}
+    over = {name: n for name, n in counts.items() if n > layers.MAX_LINES}
+    assert over == {}, (f"more than {layers.MAX_LINES} lines, split by job: "
+                        + ", ".join(f"{name} ({n})" for name, n in over.items()))
 
 
 def _tree(tmp_path, files):
