@@ -226,6 +226,7 @@ class BagPlayer(Player):
     def _run(self, recording, drive_arms, q_now):
         bags = []
         try:
+            self._release_replay_pubs()
             if recording.camera_recording:
                 finished = self._play_camera(recording)
             else:
@@ -253,7 +254,6 @@ class BagPlayer(Player):
         if skipped:
             self.display("WARN", COMPONENT, f"{recording.name}: not replaying " +
                          "; ".join(skipped))
-        self._release_replay_pubs()
         pubs = {}
         for bag in bags:
             for topic in bag.get_type_and_topic_info().topics:
