@@ -71,8 +71,13 @@ class Collector:
         with self.lock:
             self.msgs[topic].append(msg)
 
-    def connected(self):
-        return all(s.get_num_connections() > 0 for s in self.subs)
+    def connected(self, publisher=None):
+        """Every topic has a publisher connected; `publisher` (a node name): that node. A
+        publisher left by another test in this process must not pass for the node's."""
+        if publisher is None:
+            return all(s.get_num_connections() > 0 for s in self.subs)
+        return all(any(getattr(c, "callerid_pub", None) == publisher
+                       for c in list(s.impl.connections)) for s in self.subs)
 
     def get(self, topic):
         with self.lock:
@@ -106,7 +111,7 @@ def run_unit_test(roscore, rospy, tmp_path, *args, topics=TOPICS, period=0.4):
                     log=tmp_path / "launch.log")
     try:
         # Messages sent before this process connects to the node would be lost.
-        assert wait_for(col.connected, 60), launch.output()[-3000:]
+        assert wait_for(lambda: col.connected("/skeletal_model"), 60), launch.output()[-3000:]
         rospy.set_param("/stub_camera/go", True)
         done = wait_for(lambda: last_status(col).get("processed", 0) >= COUNT
                         or launch.proc.poll() is not None, 90)

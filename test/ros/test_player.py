@@ -27,10 +27,24 @@ def write_bag(path, messages):
     return path
 
 
+_made = []
+
+
+@pytest.fixture(autouse=True)
+def _shut_players_down():
+    """Every player a test made is shut down after it: its publishers on Pepper's controller
+    topics would otherwise outlive the test in this process, where a later test could take
+    them for the publishers of the node it launched."""
+    yield
+    while _made:
+        _made.pop().shutdown()
+
+
 def make_player(tmp_path, **kw):
     posted = queue.Queue()
     player = BagPlayer(tmp_path / "data", display=lambda *a: None, **kw)
     player.setup(lambda trigger, **k: posted.put(trigger))
+    _made.append(player)
     return player, posted
 
 

@@ -73,7 +73,8 @@ def test_idle_until_enabled_and_filter_command(roscore, rospy_node, tmp_path):
                     "stub_count:=12", "stub_period:=0.3", "stub_wait_for_go:=true",
                     log=tmp_path / "launch.log")
     try:
-        assert wait_for(lambda: col.connected() and cmd.get_num_connections() > 0, 60)
+        assert wait_for(lambda: col.connected("/skeletal_model") and cmd.get_num_connections() > 0,
+                        60)
         rospy.set_param("/stub_camera/go", True)
         wait_for(lambda: "published image pair 3/12" in launch.output(), 30)
         assert col.get(LEFT) == [] and last_status(col).get("processed") == 0
@@ -131,7 +132,7 @@ def test_demonstration_starts_from_the_measured_pose_and_a_bad_filter_falls_back
                     f"config:={config}", "stub_count:=40", "stub_period:=0.25",
                     "stub_wait_for_go:=true", log=tmp_path / "launch.log")
     try:
-        assert wait_for(col.connected, 60), launch.output()[-3000:]
+        assert wait_for(lambda: col.connected("/skeletal_model"), 60), launch.output()[-3000:]
         rospy.set_param("/stub_camera/go", True)
         assert wait_for(lambda: "published image pair 4/40" in launch.output(), 30)
         rospy.wait_for_service("/skeletal_model/enable", 10)

@@ -91,6 +91,9 @@ class BagPlayer(Player):
     def shutdown(self):
         self.stop()
         self._release_replay_pubs()
+        arm_pubs, self._arm_pubs = self._arm_pubs, {}
+        for pub in arm_pubs.values():
+            pub.unregister()
         if self._sub is not None:
             self._sub.unregister()
             self._sub = None
