@@ -1,5 +1,6 @@
 """Helpers for ROS tests: run launch files against the fixture's master, wait for topics."""
 import os
+import queue
 import signal
 import subprocess
 import sys
@@ -54,3 +55,17 @@ def wait_until(predicate, timeout, what, step=0.05):
             return
         time.sleep(step)
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
+class Posted:
+    """A component's `post` (a robot handler's): each (trigger, kwargs) queued, `next()` the
+    oldest."""
+
+    def __init__(self):
+        self.q = queue.Queue()
+
+    def __call__(self, trigger, **kwargs):
+        self.q.put((trigger, kwargs))
+
+    def next(self, timeout=30):
+        return self.q.get(timeout=timeout)

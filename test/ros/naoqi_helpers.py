@@ -1,24 +1,10 @@
 """Shared by the naoqi robot handler's tests (test_naoqi_robot, test_naoqi_head_hands): the
-handler's config, what it posts to the statechart, /joint_states as heard, a command
-JointTrajectory, and a wait for the handler to subscribe."""
-import queue
+handler's config, /joint_states as heard, a command JointTrajectory, and a wait for the
+handler to subscribe (what it posts: helpers.Posted)."""
 import threading
 import time
 
 CFG = {"naoqi": {"connect_timeout_s": 2.0, "call_timeout_s": 5.0, "lost_timeout_s": 1.0}}
-
-
-class Posted:
-    """The handler's `post`: each (trigger, kwargs) queued, `next()` the oldest."""
-
-    def __init__(self):
-        self.q = queue.Queue()
-
-    def __call__(self, trigger, **kwargs):
-        self.q.put((trigger, kwargs))
-
-    def next(self, timeout=20):
-        return self.q.get(timeout=timeout)
 
 
 class States:

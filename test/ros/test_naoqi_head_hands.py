@@ -5,7 +5,8 @@ import math
 import time
 
 import pytest
-from naoqi_helpers import CFG, Posted, States, trajectory, wait_subscribed
+from helpers import Posted
+from naoqi_helpers import CFG, States, trajectory, wait_subscribed
 
 from peppertrace.core import head_limits, topics
 from peppertrace.core.command_rule import violations

@@ -14,8 +14,8 @@ import time
 
 import numpy as np
 import pytest
-from helpers import roslaunch, stop, wait_until
-from naoqi_helpers import CFG, Posted, States, trajectory, wait_subscribed
+from helpers import Posted, roslaunch, stop, wait_until
+from naoqi_helpers import CFG, States, trajectory, wait_subscribed
 
 from peppertrace.core.command_rule import violations
 from peppertrace.core.naoqi import NAOQI_CALLS

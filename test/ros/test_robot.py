@@ -1,9 +1,9 @@
 """Robot handlers: real child roslaunch processes against a real master."""
 import os
-import queue
 import time
 
 import pytest
+from helpers import Posted
 
 from peppertrace.core.interfaces import InterfaceError
 from peppertrace.ros.robot import (ConfiguredRobotHandler, PepperRobotHandler, SimRobotHandler,
@@ -17,17 +17,6 @@ def child_env(roscore):
     env = dict(roscore)
     env["PATH"] = os.path.join(REPO, ".venv", "bin") + os.pathsep + env.get("PATH", "")
     return env
-
-
-class Posted:
-    def __init__(self):
-        self.q = queue.Queue()
-
-    def __call__(self, trigger, **kwargs):
-        self.q.put((trigger, kwargs))
-
-    def next(self, timeout=30):
-        return self.q.get(timeout=timeout)
 
 
 def test_sim_connects_and_disconnects(roscore, rospy_node):
