@@ -72,9 +72,22 @@ class RosSkeletalModelSwitch(interfaces.SkeletalModelSwitch):
             last = self._last_frame
         return last is not None and time.monotonic() - last < self.frame_timeout_s
 
+    def _wait_for_events(self, timeout):
+        """The node's person events are edges, each sent once: person_found from the first
+        frame after enabling was lost when this subscription had not yet connected to the
+        node (a demonstration started within a second of the node: the statechart then waited
+        in PersonLost while the arms were imitated). Up to `timeout` s; the call goes on after
+        it either way."""
+        deadline = time.monotonic() + timeout
+        while (len(self._subs) > 1 and self._subs[1].get_num_connections() == 0
+               and time.monotonic() < deadline):
+            time.sleep(0.02)
+
     def enable(self, on):
         try:
             rospy.wait_for_service(self.enable_service, timeout=self.call_timeout_s)
+            if on:
+                self._wait_for_events(self.call_timeout_s)
             answer = rospy.ServiceProxy(self.enable_service, SetBool)(on)
         except (rospy.ROSException, rospy.ServiceException) as exc:
             raise InterfaceError(
