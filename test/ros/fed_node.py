@@ -3,7 +3,8 @@
 
 `frames()` gives real arm-pipeline results of a moving person (test/data, 60 fps);
 `Recorded` stands in for the pipeline and hands out each frame's result by its stamp;
-`config()` is the node's config on /twin topics; `fed_node()` runs the real
+`config()` is the node's config on /twin topics (`held_setup()` adds what the tests that
+hold the pipeline share); `fed_node()` runs the real
 SkeletalModelNode around a pipeline on the test's master and sends it tiny frames.
 """
 import time
@@ -78,6 +79,21 @@ def config():
             cfg[key] = "/twin" + value
     cfg.update(start_enabled=True, speed_fraction=0.5, command_time_s=0.0)
     return cfg
+
+
+def held_setup(rospy, service, count, queue_size=10):
+    """For a test that holds the pipeline: config() with the enable service at `service`
+    (one of its own), the first `count` frames with a command, and every left-arm command
+    the node sends: (cfg, results, got, subscriber)."""
+    from trajectory_msgs.msg import JointTrajectory
+
+    cfg = config()
+    cfg["enable_service"] = service
+    results = [(t, step) for t, step in frames() if step.command is not None][:count]
+    got = []
+    sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
+                           queue_size=queue_size)
+    return cfg, results, got, sub
 
 
 def wait(cond, what, timeout=20.0):

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from fed_node import Recorded, config, fed_node, frames, wait
+from fed_node import Recorded, fed_node, held_setup, wait
 
 pytestmark = pytest.mark.ros
 
@@ -32,15 +32,9 @@ class Held(Recorded):
 
 def test_frame_finished_after_disable_sends_nothing(rospy_node):
     from std_srvs.srv import SetBool
-    from trajectory_msgs.msg import JointTrajectory
 
     rospy = rospy_node
-    cfg = config()
-    cfg["enable_service"] = "/held/enable"
-    results = [(t, step) for t, step in frames() if step.command is not None][:3]
-    got = []
-    sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
-                           queue_size=100)
+    cfg, results, got, sub = held_setup(rospy, "/held/enable", 3, queue_size=100)
     pipeline = Held(results)
     with fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
         send(results[0][0])

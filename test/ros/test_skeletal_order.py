@@ -10,7 +10,7 @@ import threading
 
 import pytest
 
-from fed_node import Recorded, config, fed_node, frames, wait
+from fed_node import Recorded, fed_node, held_setup, wait
 
 pytestmark = pytest.mark.ros
 
@@ -37,15 +37,8 @@ class SlowHands(Recorded):
 
 
 def test_the_command_is_published_before_the_hand_read(rospy_node):
-    from trajectory_msgs.msg import JointTrajectory
-
     rospy = rospy_node
-    cfg = config()
-    cfg["enable_service"] = "/slow_hands/enable"
-    results = [(t, step) for t, step in frames() if step.command is not None][:1]
-    got = []
-    sub = rospy.Subscriber(cfg["left_arm_command_topic"], JointTrajectory, got.append,
-                           queue_size=10)
+    cfg, results, got, sub = held_setup(rospy, "/slow_hands/enable", 1)
     pipeline = SlowHands(results)
     with fed_node(rospy, cfg, pipeline, [sub], pipeline.release.set) as (node, send):
         send(results[0][0])
